@@ -87,6 +87,22 @@ RunOptions parse_run_options(const std::vector<std::string>& args) {
             if (o.backend != "osmesa" && o.backend != "egl")
                 throw Error("--backend '" + o.backend + "': expected osmesa or egl");
         } else if (a == "--time") o.time = number(a, value());
+        else if (a == "--camera") {
+            const std::string& v = value();
+            std::array<double, 3> c{};
+            std::size_t start = 0;
+            for (int k = 0; k < 3; ++k) {
+                const std::size_t comma = v.find(',', start);
+                if ((k < 2) != (comma != std::string::npos))
+                    throw Error("--camera '" + v + "': expected YAW,PITCH,DISTANCE (degrees, degrees, units), e.g. 30,-15,20");
+                c[k] = number(a, v.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+                start = comma + 1;
+            }
+            if (std::abs(c[1]) > 89.0)
+                throw Error("--camera '" + v + "': the pitch must lie within -89..89 degrees");
+            if (c[2] <= 0.0) throw Error("--camera '" + v + "': the distance must be above 0");
+            o.camera = c;
+        }
         else if (a == "--frames") {
             double f = number(a, value());
             if (f < 0 || f != std::floor(f)) throw Error("--frames: expected a whole number >= 0");
@@ -157,6 +173,7 @@ std::string usage_text(const std::string& program, const std::string& title,
       << "  --size WxH          image or window size\n"
       << "  --backend B         offscreen context: osmesa (default) or egl\n"
       << "  --time T            scene time in seconds (the light's position)\n"
+      << "  --camera Y,P,D      the orbit camera: yaw and pitch in degrees, distance to the target\n"
       << "  --set NAME=on|off   start with a toggle on or off\n"
       << "  --frames N          window: close after N frames; offscreen: draw N frames and\n"
       << "                      print the frame rate (the last frame is written)\n"
@@ -175,7 +192,7 @@ std::string usage_text(const std::string& program, const std::string& title,
     s << "\nwindow keys:\n"
       << "  mouse drag  orbit the camera      scroll  zoom\n"
       << "  Space       pause or resume time  H       print this help\n"
-      << "  Esc         quit\n";
+      << "  Esc         quit, printing the options that render the last view offscreen\n";
     for (const Toggle& t : settings.toggles)
         s << "  " << key_name(t.key) << std::string(12 - std::min<std::size_t>(11, key_name(t.key).size()), ' ')
           << t.help << " (--set " << t.name << "=on|off, default " << (t.on ? "on" : "off") << ")\n";

@@ -7,6 +7,7 @@
 //
 // Errors are bumplab::Error; the runner prints them and exits with status 2.
 #pragma once
+#include <array>
 #include <optional>
 #include <string>
 #include <utility>
@@ -60,6 +61,9 @@ struct RunOptions {
     int width = 0, height = 0;  // 0: the scene's default size
     std::string backend = "osmesa";
     std::optional<double> time;  // scene time in seconds; default: the scene's start time
+    // --camera YAW,PITCH,DISTANCE: the orbit camera's yaw and pitch in degrees and its distance
+    // to the target (the window prints the view it ends on in this form); default: the scene's.
+    std::optional<std::array<double, 3>> camera;
     int frames = 0;              // window: close after this many frames (0: when the user quits)
     std::vector<std::pair<std::string, std::string>> sets;    // --set NAME=on|off
     std::vector<std::pair<std::string, std::string>> params;  // --NAME VALUE (numeric or text)

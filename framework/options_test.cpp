@@ -23,6 +23,17 @@ TEST_CASE("run options: --out implies offscreen, --set and parameters are collec
     CHECK_THROWS_AS(bumplab::parse_run_options({"--time", "soon"}), bumplab::Error);
 }
 
+TEST_CASE("--camera takes yaw and pitch in degrees and a distance, and rejects the rest") {
+    const auto o = bumplab::parse_run_options({"--camera", "-20,30.5,13.77"});
+    REQUIRE(o.camera);
+    CHECK((*o.camera)[0] == -20.0);
+    CHECK((*o.camera)[1] == 30.5);
+    CHECK((*o.camera)[2] == 13.77);
+    for (const char* bad : {"20,30", "20,30,10,1", "20,,10", "a,b,c", "20,95,10", "20,-90,10", "20,30,0",
+                            "20,30,-1", "20,30,inf", ""})
+        CHECK_THROWS_AS(bumplab::parse_run_options({"--camera", bad}), bumplab::Error);
+}
+
 TEST_CASE("overrides change declared settings and reject unknown or out-of-range ones") {
     bumplab::Settings s{{{"bump", 'B', "bump mapping", true}},
                         {{"slices", "slices", 8, 2, 239, true}}};

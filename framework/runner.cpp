@@ -1,5 +1,6 @@
 #include "framework/runner.hpp"
 
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -47,6 +48,40 @@ Image render_offscreen(Scene& scene, const SceneContext& ctx, int width, int hei
 }
 
 namespace {
+
+// --camera YAW,PITCH,DISTANCE onto the scene's camera. Ten significant digits of degrees give
+// back the float radians exactly, so a printed view renders the same pixels.
+void apply_camera(OrbitCamera& camera, const std::array<double, 3>& c) {
+    const double to_radians = 3.14159265358979323846 / 180.0;
+    camera.yaw = float(c[0] * to_radians);
+    camera.pitch = float(c[1] * to_radians);
+    camera.distance = float(c[2]);
+}
+
+std::string number_text(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.10g", v);
+    return buf;
+}
+
+// The options that render what the window shows now: its size, the time, the camera, and
+// every toggle and parameter that differs from the scene's defaults.
+std::string view_options(const SceneDefaults& defaults, const Settings& settings, const OrbitCamera& c,
+                         int width, int height, double time) {
+    const double to_degrees = 180.0 / 3.14159265358979323846;
+    std::string s = "--size " + std::to_string(width) + "x" + std::to_string(height) + " --time " +
+                    number_text(time) + " --camera " + number_text(c.yaw * to_degrees) + "," +
+                    number_text(c.pitch * to_degrees) + "," + number_text(c.distance);
+    for (std::size_t i = 0; i < settings.toggles.size() && i < defaults.settings.toggles.size(); ++i)
+        if (settings.toggles[i].on != defaults.settings.toggles[i].on)
+            s += " --set " + settings.toggles[i].name + (settings.toggles[i].on ? "=on" : "=off");
+    for (std::size_t i = 0; i < settings.params.size() && i < defaults.settings.params.size(); ++i)
+        if (settings.params[i].value != defaults.settings.params[i].value)
+            s += " --" + settings.params[i].name + " " + number_text(settings.params[i].value);
+    for (const TextParam& t : settings.texts)
+        if (!t.value.empty()) s += " --" + t.name + " '" + t.value + "'";
+    return s;
+}
 
 void run_window(Scene& scene, const SceneDefaults& defaults, SceneContext ctx, int width,
                 int height, double start_time, const RunOptions& opt, const std::string& usage) {
@@ -105,6 +140,10 @@ void run_window(Scene& scene, const SceneDefaults& defaults, SceneContext ctx, i
             if (last_frame) window.close();
         }
     }
+    int w = 0, h = 0;
+    window.framebuffer_size(w, h);
+    std::cout << "the last view, offscreen: --out FILE.png "
+              << view_options(defaults, settings, camera, w, h, time) << "\n" << std::flush;
 }
 
 }  // namespace
@@ -121,6 +160,7 @@ int run_lab(int argc, char** argv, const LabProgram& program) {
         ctx = {opt.lab_dir.empty() ? program.lab_dir : opt.lab_dir, program.scene_dir,
                defaults.settings, {}};
         apply_overrides(ctx.settings, opt);
+        if (opt.camera) apply_camera(defaults.camera, *opt.camera);
     } catch (const Error& e) {
         std::cerr << program.name << ": " << e.what() << "\n";
         return 2;
@@ -184,7 +224,10 @@ int run_lab(int argc, char** argv, const LabProgram& program) {
             std::cout << opt.out << "\n";
             return 0;
         }
-        const Image img = render_offscreen(*scene, ctx, width, height, time, opt.backend);
+        // As render_offscreen(), with the camera of --camera.
+        auto gl = create_offscreen_context(opt.backend);
+        scene->init(ctx);
+        const Image img = render_frame(*scene, defaults, ctx.settings, width, height, time);
         write_png(opt.out, img);
         std::cout << opt.out << "\n";
         return 0;

@@ -51,6 +51,7 @@ Window::Window(const std::string& title, int width, int height) {
         throw;
     }
     state_ = new State;
+    glfwGetCursorPos(window_, &state_->last_x, &state_->last_y);
     glfwSetWindowUserPointer(window_, state_);
     glfwSetKeyCallback(window_, [](GLFWwindow* w, int key, int, int action, int) {
         if (action != GLFW_PRESS) return;
@@ -60,13 +61,17 @@ Window::Window(const std::string& title, int width, int height) {
         auto* s = static_cast<State*>(glfwGetWindowUserPointer(w));
         if (button != GLFW_MOUSE_BUTTON_LEFT) return;
         s->dragging = action == GLFW_PRESS;
-        glfwGetCursorPos(w, &s->last_x, &s->last_y);
     });
+    // Every motion updates the last position (not only while dragging): a drag is measured
+    // between the events themselves, in their order, however many arrive in one poll. (Asking
+    // glfwGetCursorPos at the press would give where the pointer is by the time the press is
+    // handled, and lose the start of a quick drag.)
     glfwSetCursorPosCallback(window_, [](GLFWwindow* w, double x, double y) {
         auto* s = static_cast<State*>(glfwGetWindowUserPointer(w));
-        if (!s->dragging) return;
-        s->input.drag_dx += float(x - s->last_x);
-        s->input.drag_dy += float(y - s->last_y);
+        if (s->dragging) {
+            s->input.drag_dx += float(x - s->last_x);
+            s->input.drag_dy += float(y - s->last_y);
+        }
         s->last_x = x;
         s->last_y = y;
     });
