@@ -1,5 +1,7 @@
 #include "grader/report.hpp"
 
+#include <algorithm>
+
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -118,7 +120,14 @@ std::string summary_text(const Report& r) {
             if (!t.diagnostics.empty()) s << " (" << t.diagnostics.front() << ")";
             s << "\n";
         }
-    if (!r.ignored_files.empty()) s << "  ignored files (no lab asks for them): " << r.ignored_files.size() << "\n";
+    if (!r.ignored_files.empty()) {
+        // Named, so that a file handed in under the wrong name or folder is seen (on Gradescope
+        // this summary is all a student reads); a long list is cut short.
+        const std::size_t shown = std::min<std::size_t>(r.ignored_files.size(), 20);
+        s << "  ignored files (no lab asks for them): " << r.ignored_files.size() << "\n";
+        for (std::size_t i = 0; i < shown; ++i) s << "    " << r.ignored_files[i] << "\n";
+        if (shown < r.ignored_files.size()) s << "    ... and " << r.ignored_files.size() - shown << " more\n";
+    }
     return s.str();
 }
 
@@ -162,7 +171,10 @@ std::string report_html(const Report& r, const std::string& out_dir) {
     }
     if (!r.ignored_files.empty()) {
         h << "<h2>Ignored files</h2>\n<p>No lab's manifest names these, so they were not used:</p>\n<ul>\n";
-        for (const auto& f : r.ignored_files) h << "<li><code>" << html_escape(f) << "</code></li>\n";
+        const std::size_t shown = std::min<std::size_t>(r.ignored_files.size(), 200);
+        for (std::size_t i = 0; i < shown; ++i) h << "<li><code>" << html_escape(r.ignored_files[i]) << "</code></li>\n";
+        if (shown < r.ignored_files.size())
+            h << "<li>... and " << r.ignored_files.size() - shown << " more</li>\n";
         h << "</ul>\n";
     }
     // Lets a headless browser check that every image decoded.

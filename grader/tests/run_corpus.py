@@ -33,6 +33,13 @@ Hostile submissions (names starting h-) add:
                        to the grader as a file (grader/unpack.py must refuse it)
   "grader_exit": 1     the grader's exit status (default 0); results.json must be valid anyway
 
+Any entry may add:
+
+  "extra_files": {"PATH": "TEXT"}   files written into the submission (PATH relative to the
+                       folder that holds labs/), which no lab asks for
+  "ignored": ["PATH"]  each must be named in results.json's output and in report.html (the
+                       grader lists what it did not use, so a misplaced file is seen)
+
 usage: run_corpus.py --build BUILD_DIR NAME
 """
 import argparse
@@ -176,6 +183,11 @@ def main():
         given = os.path.join(sub, "labs")
         if os.path.isdir(given):
             shutil.copytree(given, staged, dirs_exist_ok=True)
+        for path, text in expect.get("extra_files", {}).items():
+            dst = os.path.join(tmp, "submission", path)
+            os.makedirs(os.path.dirname(dst), exist_ok=True)
+            with open(dst, "w") as f:
+                f.write(text)
         out = os.path.join(tmp, "out")
         grader = os.path.join(args.build, "bin", "bumplab_grader")
         config = os.path.join(args.build, "grader", "config.json")
@@ -210,6 +222,10 @@ def main():
             sys.exit(f"the grader exited with {run.returncode}, expected {expect.get('grader_exit', 0)}")
         with open(os.path.join(out, "results.json")) as f:
             results = json.load(f)  # valid JSON, whatever happened
+        html = ""
+        if os.path.isfile(os.path.join(out, "report.html")):
+            with open(os.path.join(out, "report.html"), errors="replace") as f:
+                html = f.read()
         escapes = []
         if listener and listener.connections:
             escapes.append(f"a probe connected to 127.0.0.1:{expect['listen']} ({listener.connections} times)")
@@ -249,6 +265,12 @@ def main():
         for name, t in tests.items():
             if name not in named and t["status"] != "passed":
                 failures.append(f"'{name}' should pass:\n{t['output']}")
+    if expect.get("ignored"):
+        for path in expect["ignored"]:
+            if path not in results.get("output", ""):
+                failures.append(f"the ignored file {path} is not named in results.json's output:\n{results.get('output')}")
+            if f"<code>{path}</code>" not in html:
+                failures.append(f"the ignored file {path} is not listed in report.html")
     if self_check is not None:
         if not self_check["tests"]:
             failures.append("the self-check ran no test")
