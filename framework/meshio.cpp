@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <glm/gtc/quaternion.hpp>
 #include <iterator>
@@ -488,7 +489,8 @@ bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, in
 
 }  // namespace
 
-Mesh read_gltf(const std::string& path) {
+// Loads the glTF file's model (its images not decoded); InputError for a file bumplab cannot read.
+static tinygltf::Model load_gltf_model(const std::string& path) {
     require_input_file(path);
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(skip_image, nullptr);
@@ -507,6 +509,11 @@ Mesh read_gltf(const std::string& path) {
         throw InputError(path + ": not a readable glTF " + (binary ? "binary (.glb)" : "file") + ": " +
                     why);
     }
+    return model;
+}
+
+Mesh read_gltf(const std::string& path) {
+    const tinygltf::Model model = load_gltf_model(path);
     const GltfReader r{model, path};
     Mesh m;
     if (!model.scenes.empty()) {
@@ -520,6 +527,44 @@ Mesh read_gltf(const std::string& path) {
     }
     check_read_mesh(m, path);
     return m;
+}
+
+namespace {
+
+// A URI's %XX escapes decoded (glTF URIs are RFC 3986: "my%20map.png").
+std::string decode_uri(const std::string& uri) {
+    std::string out;
+    for (std::size_t i = 0; i < uri.size(); ++i) {
+        if (uri[i] == '%' && i + 2 < uri.size() && std::isxdigit(static_cast<unsigned char>(uri[i + 1])) &&
+            std::isxdigit(static_cast<unsigned char>(uri[i + 2]))) {
+            const char c = char(std::stoi(uri.substr(i + 1, 2), nullptr, 16));
+            if (c == '\0') return "";  // no file name holds a NUL
+            out += c;
+            i += 2;
+        } else {
+            out += uri[i];
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
+std::string gltf_normal_texture(const std::string& path) {
+    const tinygltf::Model model = load_gltf_model(path);
+    for (const tinygltf::Mesh& mesh : model.meshes)
+        for (const tinygltf::Primitive& prim : mesh.primitives) {
+            if (prim.material < 0 || std::size_t(prim.material) >= model.materials.size()) continue;
+            const int t = model.materials[prim.material].normalTexture.index;
+            if (t < 0 || std::size_t(t) >= model.textures.size()) continue;
+            const int img = model.textures[t].source;
+            if (img < 0 || std::size_t(img) >= model.images.size()) return "";
+            const std::string& uri = model.images[img].uri;
+            if (uri.empty() || uri.rfind("data:", 0) == 0) return "";  // in a buffer, or inline
+            const std::string file = decode_uri(uri);
+            return file.empty() ? "" : (std::filesystem::path(path).parent_path() / file).string();
+        }
+    return "";
 }
 
 Mesh read_mesh(const std::string& path) {

@@ -86,9 +86,14 @@ def hash_files(root, paths):
 def repository_state(build):
     """What a hostile submission must not change: the repository (git's view: tracked and
     untracked files, not the ignored build folders) and what the probes run from."""
-    files = subprocess.run(["git", "-C", ROOT, "ls-files", "-z", "--cached", "--others", "--exclude-standard"],
-                           capture_output=True, check=True).stdout.decode().split("\0")
-    state = hash_files(ROOT, [f for f in files if f])
+    if os.path.isdir(os.path.join(ROOT, ".git")):
+        # git comes with the instructors' test tools (./bumplab test installs it).
+        files = subprocess.run(["git", "-C", ROOT, "ls-files", "-z", "--cached", "--others", "--exclude-standard"],
+                               capture_output=True, check=True).stdout.decode().split("\0")
+        state = hash_files(ROOT, [f for f in files if f])
+    else:  # a copy without git's records (an unpacked archive): all but the build and output folders
+        state = hash_files(ROOT, [e for e in os.listdir(ROOT) if not (e.startswith(".") or e.startswith("build")
+                                                                      or e == "out")])
     for sub in ("bin", os.path.join("grader", "lib")):
         state.update({"BUILD/" + k: v for k, v in hash_files(build, [sub]).items()})
     return state

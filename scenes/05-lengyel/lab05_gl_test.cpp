@@ -1,6 +1,9 @@
 // Lab 05 tests on OSMesa: the vase drawn with the lab's tangents against the same vase drawn
-// with its exact tangents (the scene's own_tangents toggle), as colours and bump-mapped.
+// with its exact tangents (the scene's own_tangents toggle), as colours and bump-mapped; and
+// Khronos' NormalTangentMirrorTest with the lab's tangents against its shipped ones.
 #include <doctest/doctest.h>
+
+#include <filesystem>
 
 #include "lab05.hpp"
 #include "lab_test.hpp"
@@ -42,6 +45,30 @@ TEST_CASE("L05.T4 the bump-mapped vase lit with the lab's tangents as with its e
     const bumplab::ImageDiff d = lab_against_exact({{"bump", true}});
     MESSAGE("max " << d.max_abs << "/255, mean " << d.mean_abs << ", " << d.pixels_over
                    << " pixels over " << kPixelTolerance);
+    CHECK(d.mean_abs < kMeanTolerance);
+    CHECK(d.fraction_over < kFractionTolerance);
+}
+
+// The Khronos model lit through its own normal map (the scene's file_normal_map) with the lab's
+// tangents against the same with the tangents the file ships (MikkTSpace's, w = -1 on the mirrored
+// half). Same tolerances as above. Measured with the reference: max 4/255, mean 0.00078, no pixel
+// over 8/255; w reversed (grader/tests/submissions/05-handedness-reversed) 3,292 pixels over
+// (5.0%, mean 3.2), the UV determinant's sign flipped 3,860 (mean 5.4): the mirrored cells then
+// light from below.
+TEST_CASE("L05.T4 Khronos NormalTangentMirrorTest with its own normal map: lit as with the shipped tangents") {
+    const std::string path = labtest::khronos_model("NormalTangentMirrorTest");
+    if (!std::filesystem::exists(path)) {
+        MESSAGE("SKIPPED: " << path << " is absent (the Khronos assets live outside the repository)");
+        REQUIRE(lab05::vertex_tangent({0, 0, 1}, {1, 0, 0}, {0, -1, 0}).w == -1.0f);  // fails on stubs
+        return;
+    }
+    const auto render = [&](bool own) {
+        return labtest::render(kSize, kSize, kTime, {{"own_tangents", own}, {"file_normal_map", true}}, {},
+                               {{"mesh", path}});
+    };
+    const bumplab::ImageDiff d = bumplab::compare_images(render(false), render(true), kPixelTolerance);
+    MESSAGE("max " << d.max_abs << "/255, mean " << d.mean_abs << ", " << d.pixels_over << " pixels over "
+                   << kPixelTolerance);
     CHECK(d.mean_abs < kMeanTolerance);
     CHECK(d.fraction_over < kFractionTolerance);
 }

@@ -1,6 +1,7 @@
 // Lab 05 tests without GL: Lengyel's per-triangle formula, the accumulation, Gram-Schmidt, the
 // handedness, degenerate triangles, and whole meshes against their exact tangents.
 #include "lab05.hpp"
+#include "lab_test.hpp"
 
 #include <doctest/doctest.h>
 
@@ -68,12 +69,6 @@ bumplab::Mesh cylinder(int slices, int stacks) {
         }
     m.indices = bumplab::grid_indices(slices, stacks);
     return m;
-}
-
-std::string khronos(const std::string& model) {
-    // scenes/05-lengyel -> the project root -> ../shared/assets/gltf
-    return std::string(BUMPLAB_SCENE_DIR) + "/../../../shared/assets/gltf/" + model + "/" + model +
-           ".gltf";
 }
 
 }  // namespace
@@ -261,7 +256,7 @@ TEST_CASE("L05.T4 a mirrored-UV mesh gets w = -1, its unmirrored half w = +1") {
 }
 
 TEST_CASE("L05.T4 Khronos NormalTangentMirrorTest: the shipped MikkTSpace tangents, w included") {
-    const std::string path = khronos("NormalTangentMirrorTest");
+    const std::string path = labtest::khronos_model("NormalTangentMirrorTest");
     if (!std::filesystem::exists(path)) {
         MESSAGE("SKIPPED: " << path
                             << " is absent (the Khronos assets live outside the repository)");

@@ -1,16 +1,21 @@
 // Lab 05's scene: a mesh with Lengyel's per-vertex tangents (the student's lab05 code),
-// bump-mapped with the brick normal map, its tangent frames drawn on request. The mesh is the
-// scene's own vase, or any .obj/.gltf/.glb given with --mesh FILE; `--export FILE.gltf` writes
-// it with the tangents of the tree under test.
+// bump-mapped with the brick normal map, or with a glTF file's own normal map, its tangent
+// frames drawn on request. The mesh is the scene's own vase, or any .obj/.gltf/.glb given with
+// --mesh FILE; `--export FILE.gltf` writes it with the tangents of the tree under test.
 #include "framework/scene.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <glm/gtc/matrix_transform.hpp>
 #include <iostream>
 #include <optional>
 
 #include "common/common.hpp"
 #include "framework/gpu_mesh.hpp"
+#include "framework/image.hpp"
+#include "framework/meshio.hpp"
 #include "framework/shader.hpp"
 #include "framework/texture.hpp"
 #include "lab05.hpp"
@@ -37,6 +42,17 @@ std::string mesh_file(const bumplab::SceneContext& ctx) {
     return given.empty() ? ctx.settings.text("mesh") : given;
 }
 
+// A glTF file's normal map as the lab's textures want it: glTF puts v = 0 on the image's top
+// row and the lab reads t = 1 - v, so the top row goes to t = 1, the end of the rows uploaded.
+bumplab::Image gltf_normal_map(const std::string& image_path) {
+    bumplab::Image img = bumplab::read_png(image_path, 3);
+    const std::size_t row = std::size_t(img.width) * img.channels;
+    for (int y = 0; y < img.height / 2; ++y)
+        std::swap_ranges(img.pixels.begin() + y * row, img.pixels.begin() + (y + 1) * row,
+                         img.pixels.begin() + (img.height - 1 - y) * row);
+    return img;
+}
+
 class LengyelScene final : public bumplab::Scene {
   public:
     bumplab::SceneDefaults defaults() const override {
@@ -55,6 +71,8 @@ class LengyelScene final : public bumplab::Scene {
             {"show_tangents", 'T', "show the tangents as colours (T * 0.5 + 0.5)", false},
             {"own_tangents", 'O',
              "the mesh's own tangents (the vase's exact ones, a glTF file's TANGENT)", false},
+            {"file_normal_map", 'M',
+             "a glTF file's own normal map (its material's normalTexture) instead of the bricks", true},
         };
         d.settings.texts = {
             {"mesh", "a mesh file to load (.obj, .gltf, .glb; default: the vase)", ""}};
@@ -87,6 +105,13 @@ class LengyelScene final : public bumplab::Scene {
         lab_frames_.emplace(lab, length);
         own_frames_.emplace(own, length);
         normal_map_.emplace(common::brick_normal_map());
+        const std::string file = mesh_file(ctx);
+        std::string ext = std::filesystem::path(file).extension().string();
+        std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+        if (ext == ".gltf" || ext == ".glb") {
+            const std::string image = bumplab::gltf_normal_texture(file);
+            if (!image.empty()) file_normal_map_.emplace(bumplab::Texture::from_image(gltf_normal_map(image)));
+        }
     }
 
     void draw(const bumplab::Frame& f) override {
@@ -104,7 +129,7 @@ class LengyelScene final : public bumplab::Scene {
         shader_->set("u_diffuse_color", lab05::kDiffuse);
         shader_->set("u_specular_color", lab05::kSpecular);
         shader_->set("u_normal_map", 0);
-        normal_map_->bind(0);
+        (file_normal_map_ && f.settings.on("file_normal_map") ? file_normal_map_ : normal_map_)->bind(0);
         (own ? own_mesh_ : lab_mesh_)->draw();
         if (f.settings.on("frames")) (own ? own_frames_ : lab_frames_)->draw(mvp);
     }
@@ -114,7 +139,7 @@ class LengyelScene final : public bumplab::Scene {
     std::optional<bumplab::Shader> shader_;
     std::optional<bumplab::GpuMesh> lab_mesh_, own_mesh_;
     std::optional<common::FrameLines> lab_frames_, own_frames_;
-    std::optional<bumplab::Texture> normal_map_;
+    std::optional<bumplab::Texture> normal_map_, file_normal_map_;
 };
 
 }  // namespace
