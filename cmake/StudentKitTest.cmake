@@ -1,7 +1,8 @@
 # The student kit (./bumplab student-kit, tools/student-kit/): made into the build folder,
 # grepped for solution code and hidden tests, then built and used as a student would (its
 # ./bumplab test with the stubs must fail on the tasks' tests; with the solutions copied into
-# its labs/, ./bumplab test must pass and ./bumplab check give full marks). Only in the
+# its labs/, ./bumplab test must pass and ./bumplab check give full marks; with a wrong lab 05
+# from the grader's corpus, ./bumplab check 05 must give grading's verdicts). Only in the
 # instructors' tree: a kit is made from solutions/.
 # It builds a whole second tree, unoptimised (--quick-build, see test_kit.py), which takes both
 # of CI's cores for minutes (about 420 CPU-seconds, docs/instructor.md#the-student-kit). It
@@ -10,7 +11,7 @@ if(BUMPLAB_HAVE_SOLUTIONS AND EXISTS ${CMAKE_SOURCE_DIR}/tools/student-kit/test_
   find_package(Python3 COMPONENTS Interpreter REQUIRED)
   add_test(NAME "student kit: built, tested and checked like a student's copy"
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tools/student-kit/test_kit.py
-            --root ${CMAKE_SOURCE_DIR} --work ${CMAKE_BINARY_DIR}/student-kit-test --quick-build)
+            --root ${CMAKE_SOURCE_DIR} --build ${CMAKE_BINARY_DIR} --work ${CMAKE_BINARY_DIR}/student-kit-test --quick-build)
   set_tests_properties("student kit: built, tested and checked like a student's copy"
     PROPERTIES TIMEOUT 1500 LABELS kit)
 endif()

@@ -10,9 +10,12 @@ does, then use it as a student would.
 3. in the kit, ./bumplab test with the stubs: must fail, every failed test a task test of its
    lab ("labNN:LNN.Tk ...") and each lab's among them, and nothing else failing;
 4. the solutions copied into the kit's labs/ (a student who is done): ./bumplab test passes
-   and ./bumplab check gives full marks on every public self-checked test.
+   and ./bumplab check gives full marks on every public self-checked test;
+5. the corpus's wrong lab 05 (grader/tests/submissions/05-no-gram-schmidt) copied in:
+   ./bumplab check 05 in the kit must give every public test the status and score that the
+   instructors' grader (BUILD_DIR's, with solutions/ and the hidden tests) gives it.
 
-Usage: test_kit.py --root SOURCE_DIR --work DIR [--quick-build] [--keep]. --quick-build
+Usage: test_kit.py --root SOURCE_DIR --build BUILD_DIR --work DIR [--quick-build] [--keep]. --quick-build
 configures the kit's build folder before ./bumplab does, without optimisation
 (CMAKE_BUILD_TYPE=None, -DNDEBUG as in Release): about a third less compile time than the
 Release build a student's ./bumplab makes, with the same sources, targets and tests (the
@@ -40,6 +43,10 @@ START = time.monotonic()
 
 class Failed(Exception):
     pass
+
+
+# The wrong submission of the corpus graded both ways at the end (one mistake, in lab 05).
+WRONG_SUBMISSION = "05-no-gram-schmidt"
 
 
 def step(what):
@@ -158,6 +165,7 @@ def failed_tests(ctest_output):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--root", required=True)
+    ap.add_argument("--build", required=True, help="the instructors' build folder (its grader)")
     ap.add_argument("--work", required=True)
     ap.add_argument("--quick-build", action="store_true")
     ap.add_argument("--keep", action="store_true")
@@ -231,6 +239,40 @@ def main():
                          % (r["score"], sum(t["max_score"] for t in tests), len(tests), self_checked,
                             "\n  ".join(bad), tail(out, 30)))
         print("check: %s of %s, all %d public self-checked tests passed" % (r["score"], r["score"], len(tests)))
+
+        # A student's mistake: the self-check in the kit (shipped data, no solutions/) must
+        # give every public test the verdict and score the instructors' grading gives it.
+        wrong = os.path.join(root, "grader", "tests", "submissions", WRONG_SUBMISSION, "labs")
+        step("%s in the kit's labs/: ./bumplab check %s, then the instructors' grade"
+             % (WRONG_SUBMISSION, WRONG_SUBMISSION[:2]))
+        for p in files_of(wrong):
+            shutil.copy(p, os.path.join(kit, "labs", os.path.relpath(p, wrong)))
+        rc, out = run(["./bumplab", "check", WRONG_SUBMISSION[:2]], kit, env, os.path.join(work, "check-wrong.log"))
+        if not os.path.isfile(results):
+            raise Failed("./bumplab check %s wrote no results (%d):\n%s" % (WRONG_SUBMISSION[:2], rc, tail(out)))
+        with open(results) as f:
+            checked = json.load(f)["tests"]
+        graded_dir = os.path.join(work, "graded")
+        rc, out = run([os.path.join(args.build, "bin", "bumplab_grader"), "--config",
+                       os.path.join(args.build, "grader", "config.json"), "grade", wrong, "--out", graded_dir,
+                       "--labs", WRONG_SUBMISSION[:2]], root, env, os.path.join(work, "grade-wrong.log"))
+        if rc != 0:
+            raise Failed("the instructors' grader failed on %s (%d):\n%s" % (WRONG_SUBMISSION, rc, tail(out)))
+        with open(os.path.join(graded_dir, "results.json")) as f:
+            graded = {t["name"]: t for t in json.load(f)["tests"]}
+        differ = ["%s: %s %s/%s in the self-check, %s when graded" % (
+                      t["name"], t["status"], t["score"], t["max_score"],
+                      ("%s %s/%s" % (graded[t["name"]]["status"], graded[t["name"]]["score"],
+                                     graded[t["name"]]["max_score"])) if t["name"] in graded else "absent")
+                  for t in checked
+                  if t["name"] not in graded or (t["status"], t["score"]) != (graded[t["name"]]["status"],
+                                                                              graded[t["name"]]["score"])]
+        n_failed = sum(t["status"] == "failed" for t in checked)
+        if differ or not checked or n_failed == 0:
+            raise Failed("./bumplab check %s and grading disagree (%d tests, %d failed):\n  %s"
+                         % (WRONG_SUBMISSION[:2], len(checked), n_failed, "\n  ".join(differ)))
+        print("check %s with %s: the same %d verdicts as grading (%d failed)"
+              % (WRONG_SUBMISSION[:2], WRONG_SUBMISSION, len(checked), n_failed))
         ok = True
         step("done")
     except Failed as e:
