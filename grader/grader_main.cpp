@@ -670,6 +670,11 @@ grader::Report grade(const Config& cfg, const Options& opt) {
                   cache_env && *cache_env ? fs::path(cache_env) : fs::path(cfg.build_dir) / "grader" / "reference-cache"};
     if (opt.shipped_reference.empty()) renderer_identity(cfg);  // once, before the threads start
     report.notes.push_back(grader::sandbox_note());  // which sandbox: bubblewrap, or limits only
+    // An instructor grading others' code is told on the terminal, not only in the report (a
+    // student's self-check runs the student's own code).
+    if (!opt.public_only && !grader::jail_works())
+        std::cerr << "bumplab_grader: warning: " << grader::sandbox_note()
+                  << " Grade untrusted submissions where bubblewrap works (docs/grader.md, \"The sandbox\").\n";
 
     std::mutex mutex;  // guards the maps of finished runs below
     // Labs are graded side by side (up to `jobs` at once, each with its share of the jobs):
