@@ -256,18 +256,28 @@ Stage stage_and_compile(const Config& cfg, const std::vector<LabInfo>& labs, con
     std::set<std::string> wanted;
     for (const auto& lab : cfg.labs)
         for (const auto& f : lab.files) wanted.insert(lab.folder + "/" + f);
-    // Everything else in the submission is listed, not used: named by its path in the
-    // submission (labs/... where the submission holds a labs/ folder, and the files beside it).
+    // Everything else under labs/ is listed, not used, by its path in the submission. Beside a
+    // labs/ folder (a student's whole copy of the project, often) only what looks misplaced is
+    // listed: a file at the top with the name of a lab's file.
     std::error_code ec;
     if (::access(root.c_str(), R_OK | X_OK) != 0) unreadable(root, std::strerror(errno));
     const bool nested = root != submission;
+    const std::string prefix = nested ? "labs/" : "";
     try {
-        for (auto it = fs::recursive_directory_iterator(submission); it != fs::recursive_directory_iterator(); ++it) {
+        for (auto it = fs::recursive_directory_iterator(root); it != fs::recursive_directory_iterator(); ++it) {
             if (!it->is_regular_file(ec) && !it->is_symlink(ec)) continue;
-            const std::string in_labs = fs::relative(it->path(), root, ec).generic_string();
-            const bool under_labs = !nested || (in_labs.rfind("../", 0) != 0 && in_labs != "..");
-            if (under_labs && wanted.count(in_labs)) continue;
-            st.ignored.push_back(nested ? fs::relative(it->path(), submission, ec).generic_string() : in_labs);
+            const std::string rel = fs::relative(it->path(), root, ec).generic_string();
+            if (!wanted.count(rel)) st.ignored.push_back(prefix + rel);
+        }
+        if (nested) {
+            std::map<std::string, std::string> lab_file;  // file name -> its place in labs/
+            for (const auto& lab : cfg.labs)
+                for (const auto& f : lab.files) lab_file.emplace(fs::path(f).filename().string(), lab.folder + "/" + f);
+            for (const auto& e : fs::directory_iterator(submission)) {
+                const auto found = lab_file.find(e.path().filename().string());
+                if (found != lab_file.end() && (e.is_regular_file(ec) || e.is_symlink(ec)))
+                    st.ignored.push_back(found->first + " (beside labs/: only labs/" + found->second + " is graded)");
+            }
         }
     } catch (const fs::filesystem_error& e) {
         unreadable(e.path1().empty() ? root : e.path1(), e.code().message());

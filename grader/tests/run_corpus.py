@@ -39,6 +39,7 @@ Any entry may add:
                        folder that holds labs/), which no lab asks for
   "ignored": ["PATH"]  each must be named in results.json's output and in report.html (the
                        grader lists what it did not use, so a misplaced file is seen)
+  "not_ignored": ["PATH"]  files beside labs/ that must not be listed (a project's README)
 
 usage: run_corpus.py --build BUILD_DIR NAME
 """
@@ -55,6 +56,7 @@ import tarfile
 import tempfile
 import threading
 import zipfile
+from html import escape as html_escape
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
@@ -274,8 +276,11 @@ def main():
         for path in expect["ignored"]:
             if path not in results.get("output", ""):
                 failures.append(f"the ignored file {path} is not named in results.json's output:\n{results.get('output')}")
-            if f"<code>{path}</code>" not in html:
+            if f"<code>{html_escape(path)}</code>" not in html:
                 failures.append(f"the ignored file {path} is not listed in report.html")
+    for path in expect.get("not_ignored", []):
+        if "    " + path + "\n" in results.get("output", "") or f"<code>{html_escape(path)}</code>" in html:
+            failures.append(f"{path}, beside labs/, is listed as ignored")
     if self_check is not None:
         if not self_check["tests"]:
             failures.append("the self-check ran no test")
