@@ -136,6 +136,7 @@ Comparison compare_vectors(const nlohmann::json& spec, const Output& st, const O
     std::size_t nonfinite = 0, zero = 0, within = 0, negated = 0, not_unit = 0, w_flipped = 0, dir_ok = 0;
     double worst_deg = 0;
     std::vector<char> ok(n, 0);
+    std::size_t angles_measured = 0;
     for (std::size_t i = 0; i < n; ++i) {
         const float* sv = &st.data[i * comps];
         const float* rv = &ref.data[i * comps];
@@ -149,7 +150,7 @@ Comparison compare_vectors(const nlohmann::json& spec, const Output& st, const O
         const double ca = cos_angle(s[i], r[i], dir);
         if (ca <= -cos_tol) ++negated;
         const bool angle_ok = ca >= cos_tol;
-        if (ca > -2) worst_deg = std::max(worst_deg, std::acos(ca) * 180.0 / M_PI);
+        if (ca > -2) worst_deg = std::max(worst_deg, std::acos(ca) * 180.0 / M_PI), ++angles_measured;
         const bool unit_ok = !unit || std::abs(len - 1.0) <= unit_tol;
         if (angle_ok && !unit_ok) ++not_unit;
         const bool w_ok = comps < 4 || (s[i].x[3] > 0) == (r[i].x[3] > 0);
@@ -162,8 +163,9 @@ Comparison compare_vectors(const nlohmann::json& spec, const Output& st, const O
     c.passed = c.fraction >= spec.value("pass_fraction", 1.0);
     c.metrics.push_back(percent(c.fraction) + " of " + std::to_string(n) + " vectors within " +
                         num(tol_deg) + " degrees" + (unit ? " and unit length" : "") +
-                        (comps == 4 ? " with the right handedness" : "") + "; largest angle " +
-                        num(worst_deg, 4) + " degrees");
+                        (comps == 4 ? " with the right handedness" : "") +
+                        (angles_measured ? "; largest angle " + num(worst_deg, 4) + " degrees"
+                                         : "; no angle measurable (zero vectors)"));
     if (c.passed) return c;
     if (spec.value("matrix_rows", false) && comps == 3 && transposed_matrices(st.data, ref.data, 1e-4))
         c.diagnostics.push_back(kTransposed);
@@ -558,6 +560,7 @@ Comparison compare_tangents(const nlohmann::json& spec, const Output& st, const 
                 w_flipped = 0, w_bad = 0, w_always_plus = 0, wrong_length = 0, dir_ok = 0;
     double worst_deg = 0, worst_dot = 0, min_len = 1e300, max_len = 0;
     std::vector<char> ok(n, 0), wrong_dir(n, 0);
+    std::size_t angles_measured = 0, dots_measured = 0;
     for (std::size_t i = 0; i < n; ++i) {
         const float* sv = &st.data[i * comps];
         if (!all_finite(sv, comps)) {
@@ -574,7 +577,7 @@ Comparison compare_tangents(const nlohmann::json& spec, const Output& st, const 
             } else {
                 const double ca = cos_angle(s, r, 3);
                 d_ok = ca >= cos_tol;
-                if (ca > -2) worst_deg = std::max(worst_deg, std::acos(ca) * 180.0 / M_PI);
+                if (ca > -2) worst_deg = std::max(worst_deg, std::acos(ca) * 180.0 / M_PI), ++angles_measured;
                 if (ca > -2 && tol_deg < 90 && ca <= -cos_tol) ++negated;
                 Vec b;
                 bool have_b = false;
@@ -607,6 +610,7 @@ Comparison compare_tangents(const nlohmann::json& spec, const Output& st, const 
                 const double d = std::abs(dot3(s, nv)) / (len * nl);
                 orth_ok = d <= orth_tol;
                 worst_dot = std::max(worst_dot, d);
+                ++dots_measured;
                 not_orth += !orth_ok;
             }
         }
@@ -634,8 +638,9 @@ Comparison compare_tangents(const nlohmann::json& spec, const Output& st, const 
     if (match) m += " (within " + num(tol_deg) + " degrees of the reference" + (handedness ? ", w included" : "") + ")";
     if (unit) m += ", unit length within " + num(unit_tol);
     if (s_normals) m += ", |T.N| within " + num(orth_tol);
-    if (match) m += "; largest angle " + num(worst_deg, 4) + " degrees";
-    if (s_normals) m += "; largest |T.N| " + num(worst_dot, 3);
+    // Zero vectors have no angle: a largest angle of 0 over none measured would read as perfect.
+    if (match) m += angles_measured ? "; largest angle " + num(worst_deg, 4) + " degrees" : "; no angle measurable (zero vectors)";
+    if (s_normals && dots_measured) m += "; largest |T.N| " + num(worst_dot, 3);
     c.metrics.push_back(m);
     if (c.passed) return c;
 
