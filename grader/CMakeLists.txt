@@ -90,6 +90,9 @@ add_test(NAME "grader report.html loads in headless chromium"
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_report.py --build ${CMAKE_BINARY_DIR})
 set_tests_properties("grader report.html loads in headless chromium" PROPERTIES SKIP_RETURN_CODE 77)
 
+add_test(NAME "grader reference cache: reused, and remade for a changed probe"
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_reference_cache.py --build ${CMAKE_BINARY_DIR})
+
 add_test(NAME "grader unpacks archives safely"
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_unpack.py)
 

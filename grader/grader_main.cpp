@@ -574,17 +574,47 @@ std::string renderer_identity(const Config& cfg) {
     return id;
 }
 
+// What else makes a lab's reference outputs, besides the solution's files: the probe (the
+// framework and the scene's code are linked into it), the solution libraries it loads (its
+// lab's and those of the labs it uses) and the files its scenes read at run time (shaders,
+// textures), as a hash. A course that edits a scene or the framework gets new references, not
+// a cache entry that the students' renders, made by the new probe, no longer match.
+std::string build_identity(const Config& cfg, const LabInfo& lab) {
+    static std::mutex mutex;
+    static std::map<std::string, std::string> known;
+    std::lock_guard<std::mutex> lock(mutex);
+    if (const auto it = known.find(lab.folder); it != known.end()) return it->second;
+    std::uint64_t h = fnv(read_file(lab.probe));
+    std::set<fs::path> scene_dirs{fs::path(lab.scene_dir), fs::path(lab.scene_dir).parent_path() / "common"};
+    std::vector<std::string> ids{lab.id};
+    for (const auto& used : lab.uses)
+        for (const auto& other : cfg.labs)
+            if (other.folder == used || other.id == used) ids.push_back(other.id), scene_dirs.insert(other.scene_dir);
+    for (const auto& id : ids) h = fnv(read_file(fs::path(cfg.solution_lib_dir) / ("liblab" + id + "_code.so")), h);
+    for (const auto& dir : scene_dirs) {
+        std::error_code ec;
+        std::vector<fs::path> files;
+        for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
+             it.increment(ec))
+            if (it->is_regular_file(ec)) files.push_back(it->path());
+        std::sort(files.begin(), files.end());
+        for (const auto& f : files) h = fnv(f.filename().string() + read_file(f), h);
+    }
+    return known[lab.folder] = hex(h);
+}
+
 // The reference outputs of one test: from the shipped data (check), or computed from
-// solutions/ and cached by a hash of the solution files, the case and the renderer.
+// solutions/ and cached by a hash of the solution files, the probe and its scenes' files, the
+// case and the renderer.
 struct Reference {
     const Config& cfg;
     fs::path shipped;  // non-empty: use grader/reference data only
     fs::path cache;
 
-    // The cache entry of a test's reference run (its key: the renderer, the case, the
-    // solution's files and the inputs' bytes).
+    // The cache entry of a test's reference run (its key: the renderer, the probe and what it
+    // loads and reads (build_identity), the case, the solution's files and the inputs' bytes).
     fs::path dir_for(const LabInfo& lab, const RubricTest& t, const std::map<std::string, std::string>& inputs) const {
-        std::string key = renderer_identity(cfg) + t.spec.at("case").dump();
+        std::string key = renderer_identity(cfg) + build_identity(cfg, lab) + t.spec.at("case").dump();
         for (const auto& f : lab.files) key += read_file(fs::path(cfg.source_dir) / "solutions" / lab.folder / f);
         for (const auto& [k, v] : inputs) key += k + read_file(v);
         return cache / lab.folder / (slug(t.name) + "-" + hex(fnv(key)));

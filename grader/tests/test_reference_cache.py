@@ -1,0 +1,84 @@
+#!/usr/bin/env python3
+"""The reference cache is keyed by what makes the reference outputs (grader/CMakeLists.txt).
+
+Lab 01's solutions/ graded three times into a fresh cache (BUMPLAB_REFERENCE_CACHE), with a
+configuration whose lab 01 probe is a copy of the build's:
+  1. a cold cache: one entry per test is made;
+  2. the same again: no new entry (the cache is used);
+  3. the probe copy changed (a byte appended: an ELF file runs the same with trailing bytes, as
+     a probe rebuilt from an edited scene or framework would not): every test gets a new entry,
+     made by the changed probe, rather than the entry that the old probe made.
+Each run must give full marks.
+
+usage: test_reference_cache.py --build BUILD_DIR
+"""
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+LAB = "01"
+
+
+def entries(cache):
+    """The cache's finished entries (a folder per test with out/manifest.json)."""
+    found = set()
+    for lab in os.listdir(cache) if os.path.isdir(cache) else []:
+        for e in os.listdir(os.path.join(cache, lab)):
+            if os.path.isfile(os.path.join(cache, lab, e, "out", "manifest.json")):
+                found.add(os.path.join(lab, e))
+    return found
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--build", required=True)
+    args = ap.parse_args()
+    with open(os.path.join(args.build, "grader", "config.json")) as f:
+        config = json.load(f)
+    with tempfile.TemporaryDirectory(prefix="bumplab-cache-test-") as tmp:
+        lab = next(l for l in config["labs"] if l["id"] == LAB)
+        probe = os.path.join(tmp, "bin", os.path.basename(lab["probe"]))
+        os.makedirs(os.path.dirname(probe))
+        shutil.copy2(lab["probe"], probe)
+        lab["probe"] = probe
+        config_path = os.path.join(tmp, "config.json")
+        with open(config_path, "w") as f:
+            json.dump(config, f)
+        env = dict(os.environ, BUMPLAB_REFERENCE_CACHE=os.path.join(tmp, "cache"))
+
+        def grade(what):
+            out = os.path.join(tmp, "out-" + what.split()[0])
+            r = subprocess.run([os.path.join(args.build, "bin", "bumplab_grader"), "--config", config_path,
+                                "grade", os.path.join(ROOT, "solutions"), "--out", out, "--labs", LAB],
+                               capture_output=True, text=True, env=env, timeout=600)
+            if r.returncode != 0:
+                sys.exit(f"{what}: the grader exited with {r.returncode}:\n{r.stdout}\n{r.stderr}")
+            with open(os.path.join(out, "results.json")) as f:
+                res = json.load(f)
+            if res["score"] != sum(t["max_score"] for t in res["tests"]):
+                sys.exit(f"{what}: {res['score']} points, not full marks:\n{res['output']}")
+            return len(res["tests"]), entries(env["BUMPLAB_REFERENCE_CACHE"])
+
+        tests, cold = grade("cold cache")
+        if len(cold) != tests:
+            sys.exit(f"cold cache: {len(cold)} entries for {tests} tests")
+        _, warm = grade("warm cache")
+        if warm != cold:
+            sys.exit(f"warm cache: the entries changed ({len(warm - cold)} new): the cache was not used")
+        with open(probe, "ab") as f:
+            f.write(b"\0")
+        _, changed = grade("changed probe")
+        new = changed - cold
+        if len(new) != tests:
+            sys.exit(f"changed probe: {len(new)} new entries for {tests} tests: references made by the old probe were used")
+    print(f"reference cache: {tests} entries made cold, reused warm, made anew for a changed probe")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
