@@ -44,12 +44,13 @@ foreach(tree "" _solution)
   endif()
 endforeach()
 if(TARGET tangents_solution)
-  add_test(NAME "lab05 solution: exported glTF passes the Khronos validator"
+  add_test(NAME "solutions: exported torus, vase, sphere and Khronos models pass the Khronos glTF validator"
     COMMAND ${CMAKE_COMMAND} -DLAB=$<TARGET_FILE:lab05_solution> -DTANGENTS=$<TARGET_FILE:tangents_solution>
+            -DTORUS=$<TARGET_FILE:lab04_solution> -DSPHERE=$<TARGET_FILE:lab06_solution>
             -DVALIDATOR=${CMAKE_SOURCE_DIR}/tools/gltf-validator -DASSETS=${CMAKE_SOURCE_DIR}/../shared/assets/gltf
-            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/lab05_validate
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/05-lengyel/validate_exports.cmake)
-  set_tests_properties("lab05 solution: exported glTF passes the Khronos validator"
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/validate_exports
+            -P ${CMAKE_SOURCE_DIR}/cmake/ValidateExports.cmake)
+  set_tests_properties("solutions: exported torus, vase, sphere and Khronos models pass the Khronos glTF validator"
     PROPERTIES SKIP_REGULAR_EXPRESSION "bumplab-skip:")
 endif()
 add_lab(06-glusphere

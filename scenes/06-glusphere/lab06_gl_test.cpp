@@ -1,10 +1,15 @@
 // Lab 06 tests on OSMesa: the sphere drawn by the scene with back faces culled, its normals and
-// its analytic tangents shown as colours, held against a ray cast of the true sphere.
+// its analytic tangents shown as colours, held against a ray cast of the true sphere; and the
+// scene's export of its parameters.
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <optional>
+#include <string>
+#include <unistd.h>
 
+#include "framework/meshio.hpp"
 #include "lab06.hpp"
 #include "lab_test.hpp"
 #include "sphere_scene.hpp"
@@ -113,4 +118,38 @@ TEST_CASE("L06.T4 the rendered tangents are (-cos theta, sin theta, 0)") {
     // Linear interpolation of unit tangents 11.25 degrees apart, renormalized: measured at most
     // 2/255 with the reference on llvmpipe (Mesa 22.3.6); 6 leaves room for other rasterizers.
     CHECK(worst <= 6);
+}
+
+// `./bumplab export 06 --radius R --slices S --stacks K` writes what the scene's export_mesh
+// gives: held here to gluSphere(R, S, K) of this file's lab code (itself held against libGLU in
+// lab06_glu_test.cpp), through the glTF file and back. No GL context is needed: the test is here
+// because this executable links the scene.
+TEST_CASE("L06.T2 the scene exports gluSphere of its parameters (--export, --radius, --slices, --stacks)") {
+    auto scene = make_lab_scene();
+    bumplab::SceneContext ctx{"", "", scene->defaults().settings};
+    ctx.settings.find_param("radius")->value = 1.5;
+    ctx.settings.find_param("slices")->value = 16;
+    ctx.settings.find_param("stacks")->value = 8;
+    const std::optional<bumplab::Mesh> m = scene->export_mesh(ctx);  // no GL context needed
+    REQUIRE(m.has_value());
+    const bumplab::Mesh want = lab06::glu_sphere(1.5, 16, 8);
+    REQUIRE(m->vertex_count() == std::size_t(17 * 9));
+    CHECK(m->positions == want.positions);
+    CHECK(m->normals == want.normals);
+    CHECK(m->texcoords == want.texcoords);
+    CHECK(m->tangents == want.tangents);
+    CHECK(m->indices == want.indices);
+    const std::string path = (std::filesystem::temp_directory_path() /
+                              ("bumplab_lab06_export_" + std::to_string(::getpid()) + ".gltf")).string();
+    bumplab::write_gltf(path, *m);
+    const bumplab::Mesh back = bumplab::read_gltf(path);
+    std::filesystem::remove(path);
+    CHECK(back.positions == want.positions);
+    CHECK(back.indices == want.indices);
+    REQUIRE(back.texcoords.size() == want.texcoords.size());
+    for (std::size_t i = 0; i < back.texcoords.size(); ++i)  // t went out as v = 1 - t
+        CHECK(std::abs(back.texcoords[i].y - want.texcoords[i].y) <= 1e-7f);
+    // GLU_INVALID_VALUE: nothing to export, and a clear error.
+    ctx.settings.find_param("slices")->value = 1;
+    CHECK_THROWS_AS(scene->export_mesh(ctx), bumplab::Error);
 }

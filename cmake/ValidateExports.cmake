@@ -1,8 +1,11 @@
-# Lab 05's exports against the Khronos glTF validator: the reference lab's --export of its
-# vase, and `tangents_solution` on the Khronos models where ../shared/assets/gltf has them.
-# Zero errors are required. Prints "bumplab-skip: ..." (the test's SKIP_REGULAR_EXPRESSION)
-# when node or the validator (tools/gltf-validator/node_modules, installed by ./bumplab) is
-# missing. Usage: cmake -DLAB=... -DTANGENTS=... -DVALIDATOR=... -DASSETS=... -DOUT=... -P
+# The reference's exports against the Khronos glTF validator: lab 04's torus (default and
+# another M, N, sides, rings), lab 06's sphere (the handout's gluSphere(1.5, 16, 8), GLU's
+# smallest valid one and its largest, 239 x 239), lab 05's vase, and `tangents_solution` and
+# lab 05's --mesh on the Khronos models where ../shared/assets/gltf has them. Zero errors are
+# required. Prints "bumplab-skip: ..." (the test's SKIP_REGULAR_EXPRESSION) when node or the
+# validator (tools/gltf-validator/node_modules, installed by ./bumplab) is missing.
+# Usage: cmake -DLAB=lab05 -DTORUS=lab04 -DSPHERE=lab06 -DTANGENTS=... -DVALIDATOR=...
+#        -DASSETS=... -DOUT=... -P ValidateExports.cmake
 find_program(NODE node)
 if(NOT NODE)
   message("bumplab-skip: node is not installed, so the glTF validator cannot run (apt-get install nodejs npm, then ./bumplab build)")
@@ -20,6 +23,19 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "${LAB} --export failed (${rc}): ${err}")
 endif()
 list(APPEND files ${OUT}/vase.gltf)
+# export NAME EXE ARGS...: EXE --export OUT/NAME.gltf ARGS, added to the files to validate.
+function(export name exe)
+  execute_process(COMMAND ${exe} --export ${OUT}/${name}.gltf ${ARGN} RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${exe} --export ${name}.gltf ${ARGN} failed (${rc}): ${err}")
+  endif()
+  set(files ${files} ${OUT}/${name}.gltf PARENT_SCOPE)
+endfunction()
+export(torus ${TORUS})
+export(torus-5-1.5-5-7 ${TORUS} --M 5 --N 1.5 --sides 5 --rings 7)
+export(sphere-1.5-16-8 ${SPHERE} --radius 1.5 --slices 16 --stacks 8)
+export(sphere-1-2-2 ${SPHERE} --radius 1 --slices 2 --stacks 2)
+export(sphere-1-239-239 ${SPHERE} --radius 1 --slices 239 --stacks 239)
 foreach(model NormalTangentTest NormalTangentMirrorTest)
   set(in ${ASSETS}/${model}/${model}.gltf)
   if(NOT EXISTS ${in})
