@@ -1,5 +1,8 @@
 #include "framework/texture.hpp"
 
+#include <algorithm>
+#include <cstdint>
+
 #include "framework/error.hpp"
 
 namespace bumplab {
@@ -24,6 +27,29 @@ static void set_filter(GLenum target, Texture::Filter filter) {
     glTexParameteri(target, GL_TEXTURE_MAG_FILTER, mag);
 }
 
+// The next mipmap level of a power-of-two image, as llvmpipe's glGenerateMipmap makes it
+// (measured: the same bytes, framework/texture_test.cpp): a bilinear sample at the centre of
+// each 2x2 block, two 8-bit lerps by one half that each round up, (p + q + 1) / 2. A side
+// already 1 stays 1. Made on the CPU because llvmpipe compiles a shader for the first
+// glGenerateMipmap of a process: about 95 ms of a lab's 0.3 s start (docs/performance.md).
+static Image half_size(const Image& src) {
+    const int w = std::max(1, src.width / 2), h = std::max(1, src.height / 2);
+    const int dx = src.width > 1 ? 1 : 0, dy = src.height > 1 ? 1 : 0;
+    auto half = [](int p, int q) { return (p + q + 1) / 2; };
+    Image dst(w, h, src.channels);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            for (int c = 0; c < src.channels; ++c) {
+                const int x0 = x * (1 + dx), y0 = y * (1 + dy);
+                const int top = half(src.at(x0, y0)[c], src.at(x0 + dx, y0)[c]);
+                const int bottom = half(src.at(x0, y0 + dy)[c], src.at(x0 + dx, y0 + dy)[c]);
+                dst.at(x, y)[c] = std::uint8_t(half(top, bottom));
+            }
+    return dst;
+}
+
+static bool power_of_two(int n) { return n > 0 && (n & (n - 1)) == 0; }
+
 Texture Texture::from_image(const Image& img, Filter filter, Wrap wrap) {
     if (img.empty()) throw Error("texture: the image is empty");
     GLuint id = 0;
@@ -32,7 +58,18 @@ Texture Texture::from_image(const Image& img, Filter filter, Wrap wrap) {
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     glTexImage2D(GL_TEXTURE_2D, 0, internal_format(img), img.width, img.height, 0,
                  pixel_format(img), GL_UNSIGNED_BYTE, img.pixels.data());
-    if (filter == Filter::trilinear) glGenerateMipmap(GL_TEXTURE_2D);
+    if (filter == Filter::trilinear) {
+        if (power_of_two(img.width) && power_of_two(img.height)) {
+            Image level = img;
+            for (int l = 1; level.width > 1 || level.height > 1; ++l) {
+                level = half_size(level);
+                glTexImage2D(GL_TEXTURE_2D, l, internal_format(level), level.width, level.height, 0,
+                             pixel_format(level), GL_UNSIGNED_BYTE, level.pixels.data());
+            }
+        } else {
+            glGenerateMipmap(GL_TEXTURE_2D);
+        }
+    }
     set_filter(GL_TEXTURE_2D, filter);
     const GLint w = wrap == Wrap::repeat ? GL_REPEAT : GL_CLAMP_TO_EDGE;
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, w);

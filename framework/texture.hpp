@@ -21,7 +21,9 @@ public:
     enum class Filter { nearest, linear, trilinear };
     enum class Wrap { repeat, clamp_to_edge };
 
-    // A 2D texture; `trilinear` builds the mipmap chain.
+    // A 2D texture; `trilinear` builds the mipmap chain: for power-of-two sizes on the CPU,
+    // level by level with glTexImage2D, the bytes llvmpipe's glGenerateMipmap makes (which costs
+    // a shader compile, ~95 ms, the first time in a process); otherwise glGenerateMipmap.
     static Texture from_image(const Image& img, Filter filter = Filter::trilinear,
                               Wrap wrap = Wrap::repeat);
     // Six square faces of equal size in GL face order.

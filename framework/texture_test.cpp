@@ -1,7 +1,10 @@
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include "framework/context.hpp"
 #include "framework/error.hpp"
@@ -68,6 +71,50 @@ TEST_CASE("2D textures: row 0 is t = 0, and the mipmap chain is built") {
             tex.bind(0);
         });
     CHECK(int(out.at(0, 0)[0]) == 255);
+}
+
+// Every level of the bound 2D texture, as glGetTexImage returns it.
+static std::vector<std::vector<std::uint8_t>> levels_of(int channels) {
+    const GLenum format = channels == 1 ? GL_RED : channels == 3 ? GL_RGB : GL_RGBA;
+    std::vector<std::vector<std::uint8_t>> out;
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    for (int l = 0;; ++l) {
+        GLint w = 0, h = 0;
+        glGetTexLevelParameteriv(GL_TEXTURE_2D, l, GL_TEXTURE_WIDTH, &w);
+        glGetTexLevelParameteriv(GL_TEXTURE_2D, l, GL_TEXTURE_HEIGHT, &h);
+        if (w == 0 || h == 0) return out;
+        out.emplace_back(std::size_t(w) * h * channels);
+        glGetTexImage(GL_TEXTURE_2D, l, format, GL_UNSIGNED_BYTE, out.back().data());
+    }
+}
+
+TEST_CASE("2D mipmaps made on the CPU are the bytes of llvmpipe's glGenerateMipmap, every level") {
+    auto ctx = bumplab::create_offscreen_context("osmesa");
+    unsigned seed = 12345;
+    for (const auto& [w, h, c] : std::vector<std::array<int, 3>>{{64, 32, 3}, {16, 16, 4}, {8, 1, 1}, {1, 4, 3}, {128, 128, 3}}) {
+        INFO(w << " x " << h << ", " << c << " channels");
+        bumplab::Image img(w, h, c);
+        for (auto& p : img.pixels) p = std::uint8_t((seed = seed * 1103515245u + 12345u) >> 16);
+        bumplab::Texture cpu = bumplab::Texture::from_image(img);
+        cpu.bind(0);
+        const auto ours = levels_of(c);
+        GLuint id = 0;
+        glGenTextures(1, &id);
+        glBindTexture(GL_TEXTURE_2D, id);
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+        const GLenum format = c == 1 ? GL_RED : c == 3 ? GL_RGB : GL_RGBA;
+        glTexImage2D(GL_TEXTURE_2D, 0, c == 1 ? GL_R8 : c == 3 ? GL_RGB8 : GL_RGBA8, w, h, 0, format,
+                     GL_UNSIGNED_BYTE, img.pixels.data());
+        glGenerateMipmap(GL_TEXTURE_2D);
+        const auto gl = levels_of(c);
+        glDeleteTextures(1, &id);
+        REQUIRE(ours.size() == gl.size());
+        CHECK(ours.size() == std::size_t(std::log2(std::max(w, h))) + 1);
+        for (std::size_t l = 0; l < gl.size(); ++l) {
+            CAPTURE(l);
+            CHECK(ours[l] == gl[l]);
+        }
+    }
 }
 
 TEST_CASE("a cube map with faces of different sizes is refused clearly") {
