@@ -40,9 +40,10 @@ static Image render_frame(Scene& scene, const SceneDefaults& defaults, const Set
 }
 
 Image render_offscreen(Scene& scene, const SceneContext& ctx, int width, int height, double time,
-                       const std::string& backend) {
+                       const std::string& backend, const std::optional<OrbitCamera>& camera) {
     auto gl = create_offscreen_context(backend);
-    const SceneDefaults defaults = scene.defaults();
+    SceneDefaults defaults = scene.defaults();
+    if (camera) defaults.camera = *camera;
     scene.init(ctx);
     return render_frame(scene, defaults, ctx.settings, width, height, time);
 }
@@ -224,10 +225,7 @@ int run_lab(int argc, char** argv, const LabProgram& program) {
             std::cout << opt.out << "\n";
             return 0;
         }
-        // As render_offscreen(), with the camera of --camera.
-        auto gl = create_offscreen_context(opt.backend);
-        scene->init(ctx);
-        const Image img = render_frame(*scene, defaults, ctx.settings, width, height, time);
+        const Image img = render_offscreen(*scene, ctx, width, height, time, opt.backend, defaults.camera);
         write_png(opt.out, img);
         std::cout << opt.out << "\n";
         return 0;

@@ -12,6 +12,7 @@
 #pragma once
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "framework/image.hpp"
@@ -33,8 +34,9 @@ int run_lab(int argc, char** argv, const LabProgram& program);
 void draw_frame(Scene& scene, const SceneDefaults& defaults, const Frame& frame);
 
 // Creates an offscreen context (backend "osmesa" or "egl"), inits the scene and renders one
-// frame at `time` with the scene's default camera. Throws Error.
+// frame at `time` with the scene's default camera, or `camera` (--camera). Throws Error.
 Image render_offscreen(Scene& scene, const SceneContext& ctx, int width, int height, double time,
-                       const std::string& backend = "osmesa");
+                       const std::string& backend = "osmesa",
+                       const std::optional<OrbitCamera>& camera = std::nullopt);
 
 }  // namespace bumplab
