@@ -550,7 +550,9 @@ std::string decode_uri(const std::string& uri) {
 
 }  // namespace
 
-std::string gltf_normal_texture(const std::string& path) {
+std::string normal_texture_file(const std::string& path) {
+    const std::string ext = lower_extension(path);
+    if (ext != ".gltf" && ext != ".glb") return "";  // OBJ: its materials are not read
     const tinygltf::Model model = load_gltf_model(path);
     for (const tinygltf::Mesh& mesh : model.meshes)
         for (const tinygltf::Primitive& prim : mesh.primitives) {

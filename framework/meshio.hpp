@@ -43,12 +43,13 @@ Mesh read_obj(const std::string& path);
 Mesh read_gltf(const std::string& path);  // .gltf (JSON, buffers beside it or inline) or .glb
 Mesh read_mesh(const std::string& path);  // by extension, case-insensitive: .obj .gltf .glb
 
-// The image file of the normal texture (material.normalTexture) of the first primitive that has
-// one, beside the glTF file; "" when none has one or the image is inside the file (a buffer or a
-// data: URI, not read). glTF puts v = 0 at the image's top row: with the lab's t = 1 - v, the
+// The image file of a mesh file's normal map: for glTF the normal texture (material.normalTexture)
+// of the first primitive that has one, beside the file; "" for an OBJ file (its materials are not
+// read), when no primitive has one, or when the image is inside the file (a buffer or a data:
+// URI, not read). glTF puts v = 0 at the image's top row: with the lab's t = 1 - v, the
 // image's top row belongs at t = 1. Its colours are tangent-space normals with +y along the
 // bitangent, as the labs' normal maps. InputError as read_gltf for an unreadable file.
-std::string gltf_normal_texture(const std::string& path);
+std::string normal_texture_file(const std::string& path);
 
 // The .gltf text write_gltf writes; `path` only names the mesh in error messages.
 std::string encode_gltf(const Mesh& mesh, const std::string& path = "mesh");

@@ -456,11 +456,11 @@ TEST_CASE("read_gltf: Khronos NormalTangentTest reads as 3983 vertices, 7774 tri
     CHECK(hi == doctest::Approx(1 - 0.03816509246826172).epsilon(1e-6));
 }
 
-TEST_CASE("gltf_normal_texture: the material's normalTexture image beside the file, else empty") {
+TEST_CASE("normal_texture_file: the material's normalTexture image beside the file, else empty") {
     const bumplab::Mesh m = square();
     // No material at all (what write_gltf writes).
     bumplab::write_gltf(temp_dir() + "/plain.gltf", m);
-    CHECK(bumplab::gltf_normal_texture(temp_dir() + "/plain.gltf").empty());
+    CHECK(bumplab::normal_texture_file(temp_dir() + "/plain.gltf").empty());
     auto with_image = [&](const std::string& name, const std::string& uri) {
         nlohmann::json doc = nlohmann::json::parse(bumplab::encode_gltf(m));
         doc["materials"] = {{{"normalTexture", {{"index", 0}}}}};
@@ -470,15 +470,16 @@ TEST_CASE("gltf_normal_texture: the material's normalTexture image beside the fi
         return write_text(name, doc.dump());
     };
     // URIs are percent-encoded: the file is "my map.png" in the glTF file's folder.
-    CHECK(bumplab::gltf_normal_texture(with_image("spaced.gltf", "my%20map.png")) ==
+    CHECK(bumplab::normal_texture_file(with_image("spaced.gltf", "my%20map.png")) ==
           (fs::path(temp_dir()) / "my map.png").string());
     // An image inside the file is not read; nor a name with a NUL in it.
-    CHECK(bumplab::gltf_normal_texture(with_image("inline.gltf", "data:image/png;base64,AAAA")).empty());
-    CHECK(bumplab::gltf_normal_texture(with_image("nul.gltf", "a%00.png")).empty());
-    CHECK_THROWS_AS(bumplab::gltf_normal_texture(write_text("broken.gltf", "{")), bumplab::InputError);
+    CHECK(bumplab::normal_texture_file(with_image("inline.gltf", "data:image/png;base64,AAAA")).empty());
+    CHECK(bumplab::normal_texture_file(with_image("nul.gltf", "a%00.png")).empty());
+    CHECK_THROWS_AS(bumplab::normal_texture_file(write_text("broken.gltf", "{")), bumplab::InputError);
+    CHECK(bumplab::normal_texture_file(write_text("any.obj", "v 0 0 0\n")).empty());  // OBJ: not read
 
     const std::string khronos_path = khronos("NormalTangentTest");
     if (fs::exists(khronos_path))
-        CHECK(fs::path(bumplab::gltf_normal_texture(khronos_path)) ==
+        CHECK(fs::path(bumplab::normal_texture_file(khronos_path)) ==
               fs::path(khronos_path).parent_path() / "NormalTangentTest_Normal.png");
 }

@@ -4,10 +4,7 @@
 // --mesh FILE; `--export FILE.gltf` writes it with the tangents of the tree under test.
 #include "framework/scene.hpp"
 
-#include <algorithm>
-#include <cctype>
 #include <cmath>
-#include <filesystem>
 #include <glm/gtc/matrix_transform.hpp>
 #include <iostream>
 #include <optional>
@@ -43,14 +40,11 @@ std::string mesh_file(const bumplab::SceneContext& ctx) {
 }
 
 // A glTF file's normal map as the lab's textures want it: glTF puts v = 0 on the image's top
-// row and the lab reads t = 1 - v, so the top row goes to t = 1, the end of the rows uploaded.
+// row and the lab reads t = 1 - v, so the top row goes to t = 1, the end of the rows uploaded:
+// the rows reversed (what image_from_bottom_up does).
 bumplab::Image gltf_normal_map(const std::string& image_path) {
-    bumplab::Image img = bumplab::read_png(image_path, 3);
-    const std::size_t row = std::size_t(img.width) * img.channels;
-    for (int y = 0; y < img.height / 2; ++y)
-        std::swap_ranges(img.pixels.begin() + y * row, img.pixels.begin() + (y + 1) * row,
-                         img.pixels.begin() + (img.height - 1 - y) * row);
-    return img;
+    const bumplab::Image img = bumplab::read_png(image_path, 3);
+    return bumplab::image_from_bottom_up(img.width, img.height, img.channels, img.pixels.data());
 }
 
 class LengyelScene final : public bumplab::Scene {
@@ -106,12 +100,8 @@ class LengyelScene final : public bumplab::Scene {
         own_frames_.emplace(own, length);
         normal_map_.emplace(common::brick_normal_map());
         const std::string file = mesh_file(ctx);
-        std::string ext = std::filesystem::path(file).extension().string();
-        std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-        if (ext == ".gltf" || ext == ".glb") {
-            const std::string image = bumplab::gltf_normal_texture(file);
-            if (!image.empty()) file_normal_map_.emplace(bumplab::Texture::from_image(gltf_normal_map(image)));
-        }
+        const std::string image = file.empty() ? "" : bumplab::normal_texture_file(file);
+        if (!image.empty()) file_normal_map_.emplace(bumplab::Texture::from_image(gltf_normal_map(image)));
     }
 
     void draw(const bumplab::Frame& f) override {
