@@ -60,11 +60,14 @@ Texture Texture::from_image(const Image& img, Filter filter, Wrap wrap) {
                  pixel_format(img), GL_UNSIGNED_BYTE, img.pixels.data());
     if (filter == Filter::trilinear) {
         if (power_of_two(img.width) && power_of_two(img.height)) {
-            Image level = img;
-            for (int l = 1; level.width > 1 || level.height > 1; ++l) {
-                level = half_size(level);
+            // Each level from the one before (the first from img itself), down to 1 x 1.
+            const Image* from = &img;
+            Image level;
+            for (int l = 1; from->width > 1 || from->height > 1; ++l) {
+                level = half_size(*from);
                 glTexImage2D(GL_TEXTURE_2D, l, internal_format(level), level.width, level.height, 0,
                              pixel_format(level), GL_UNSIGNED_BYTE, level.pixels.data());
+                from = &level;
             }
         } else {
             glGenerateMipmap(GL_TEXTURE_2D);
