@@ -589,7 +589,7 @@ std::string build_identity(const Config& cfg, const LabInfo& lab) {
     std::vector<std::string> ids{lab.id};
     for (const auto& used : lab.uses)
         for (const auto& other : cfg.labs)
-            if (other.folder == used || other.id == used) ids.push_back(other.id), scene_dirs.insert(other.scene_dir);
+            if (other.id == used) ids.push_back(other.id), scene_dirs.insert(other.scene_dir);
     for (const auto& id : ids) h = fnv(read_file(fs::path(cfg.solution_lib_dir) / ("liblab" + id + "_code.so")), h);
     for (const auto& dir : scene_dirs) {
         std::error_code ec;
