@@ -20,7 +20,16 @@ find_package(glfw3 3.3 REQUIRED)
 find_package(glm REQUIRED)
 find_package(doctest REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
-pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
+# OSMesa where Mesa still has it (Debian 12 and 13; Mesa 25.1 removed it): then it is the
+# offscreen default, else EGL (framework/context.hpp). -DBUMPLAB_WITH_OSMESA=OFF builds without
+# it where it is installed, as on a newer release.
+option(BUMPLAB_WITH_OSMESA "use OSMesa where pkg-config finds it" ON)
+if(BUMPLAB_WITH_OSMESA)
+  pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
+endif()
+if(NOT OSMESA_FOUND)
+  message(STATUS "No OSMesa: offscreen rendering uses EGL")
+endif()
 pkg_check_modules(EGL IMPORTED_TARGET egl)
 find_program(GLAD_EXECUTABLE glad REQUIRED)
 find_program(XVFB_RUN xvfb-run)

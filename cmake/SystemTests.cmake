@@ -18,12 +18,13 @@ foreach(folder ${labs})
   add_test(NAME "lab${nn} render is deterministic"
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:${exe}> -DWORK=${work}/determinism
             -P ${CMAKE_SOURCE_DIR}/cmake/RenderTwice.cmake)
+  set_tests_properties("lab${nn} render is deterministic" PROPERTIES LABELS gl)
   if(XVFB_RUN)
     add_test(NAME "lab${nn} window matches offscreen"
       COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:${exe}> -DWORK=${work}/window
               -DXVFB_RUN=${XVFB_RUN} -P ${CMAKE_SOURCE_DIR}/cmake/WindowTest.cmake)
     # Xvfb servers are cheap but each takes a display number: one at a time.
-    set_tests_properties("lab${nn} window matches offscreen" PROPERTIES RESOURCE_LOCK xvfb)
+    set_tests_properties("lab${nn} window matches offscreen" PROPERTIES RESOURCE_LOCK xvfb LABELS gl)
     if(nn STREQUAL "04")
       find_package(Python3 COMPONENTS Interpreter REQUIRED)
       add_test(NAME "window input: keys, drag, scroll, resize, Esc"
@@ -31,7 +32,7 @@ foreach(folder ${labs})
                 ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/framework/window_input_test.py
                 --exe $<TARGET_FILE:${exe}> --toggle bump --key b --work ${work}/input)
       set_tests_properties("window input: keys, drag, scroll, resize, Esc" PROPERTIES
-        RESOURCE_LOCK xvfb SKIP_RETURN_CODE 77 TIMEOUT 300)
+        RESOURCE_LOCK xvfb SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS gl)
     endif()
   endif()
 endforeach()

@@ -85,10 +85,18 @@ target_compile_definitions(meshio_test PRIVATE
   BUMPLAB_GLTF_ASSETS="${CMAKE_SOURCE_DIR}/../shared/assets/gltf")
 doctest_discover_tests(meshio_test TEST_PREFIX "meshio: ")
 
+# Tests that need a GL context carry the label "gl" (ctest -L gl: what tools/distro-check runs
+# on each release); one that needs a backend this machine lacks prints "bumplab-skip: REASON"
+# and ctest reports it as skipped, with the reason in its output.
+function(bumplab_discover_gl_tests target prefix)
+  doctest_discover_tests(${target} TEST_PREFIX "${prefix}"
+    PROPERTIES LABELS gl SKIP_REGULAR_EXPRESSION "bumplab-skip:")
+endfunction()
+
 add_executable(framework_gl_test
   context_test.cpp shader_test.cpp texture_test.cpp render_test.cpp)
 target_link_libraries(framework_gl_test PRIVATE bumplab_gl bumplab_test_main)
-doctest_discover_tests(framework_gl_test TEST_PREFIX "framework-gl: ")
+bumplab_discover_gl_tests(framework_gl_test "framework-gl: ")
 
 # generate_tangents against lab 05's reference (solutions/05-lengyel) on the labs' meshes: the
 # lab libraries are defined later (scenes/), which CMake resolves when it generates. Without

@@ -1,5 +1,7 @@
 #include "framework/context.hpp"
 
+#include <cstdlib>
+
 #include "framework/error.hpp"
 #include "framework/gl.hpp"
 
@@ -22,10 +24,39 @@ void load_gl(GlProc (*get_proc)(const char*), const std::string& who) {
                     std::to_string(GLAD_VERSION_MINOR(version)) + " is older than the 3.3 core bumplab needs");
 }
 
+std::string RendererInfo::mesa() const {
+    const std::size_t at = version.find("Mesa ");
+    if (at == std::string::npos) return "";
+    const std::size_t start = at + 5, end = version.find_first_of(" ()", start);
+    return version.substr(start, end == std::string::npos ? std::string::npos : end - start);
+}
+
+std::string RendererInfo::summary() const { return backend + ", " + renderer + ", GL " + version; }
+
+bool osmesa_built_in() {
+#ifdef BUMPLAB_HAVE_OSMESA
+    return true;
+#else
+    return false;
+#endif
+}
+
+std::string default_offscreen_backend() {
+    const char* env = std::getenv("BUMPLAB_BACKEND");
+    const std::string chosen = env ? env : "";
+    if (chosen == "osmesa" || chosen == "egl") return chosen;
+    if (!chosen.empty())
+        throw Error("BUMPLAB_BACKEND='" + chosen + "': expected osmesa or egl",
+                    "unset it to use this build's default (" +
+                        std::string(osmesa_built_in() ? "osmesa" : "egl") + ")");
+    return osmesa_built_in() ? "osmesa" : "egl";
+}
+
 std::unique_ptr<GlContext> create_offscreen_context(const std::string& backend) {
-    if (backend == "osmesa") return create_osmesa_context();
-    if (backend == "egl") return create_egl_context();
-    throw Error("unknown backend '" + backend + "'", "use --backend osmesa or --backend egl");
+    const std::string b = backend.empty() ? default_offscreen_backend() : backend;
+    if (b == "osmesa") return create_osmesa_context();
+    if (b == "egl") return create_egl_context();
+    throw Error("unknown backend '" + b + "'", "use --backend osmesa or --backend egl");
 }
 
 }  // namespace bumplab

@@ -1,7 +1,12 @@
-// Offscreen GL contexts: OSMesa (default) or EGL (surfaceless or device platform).
+// Offscreen GL contexts: OSMesa or EGL (surfaceless or device platform).
 //
-//   auto ctx = bumplab::create_offscreen_context("osmesa");  // current on return, GL loaded
-//   std::printf("%s\n", ctx->renderer().c_str());             // e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
+//   auto ctx = bumplab::create_offscreen_context();      // the default backend; current, GL loaded
+//   std::printf("%s\n", ctx->renderer().c_str());         // e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
+//   auto egl = bumplab::create_offscreen_context("egl");  // or one by name
+//
+// The default is decided in one place, default_offscreen_backend(): BUMPLAB_BACKEND when set,
+// else OSMesa where this build has it, else EGL (Mesa 25.1 removed OSMesa, so newer
+// distributions have EGL only). Every command, probe, test and benchmark uses it.
 //
 // Each backend makes its context current and then loads every GL entry point through that
 // context's own GetProcAddress (OSMesaGetProcAddress, eglGetProcAddress) with glad, so one
@@ -13,12 +18,22 @@
 
 namespace bumplab {
 
+// What made an image: a course that grades on several machines must be able to see it.
+struct RendererInfo {
+    std::string backend;   // "osmesa", "egl (surfaceless)", "glfw"
+    std::string renderer;  // GL_RENDERER, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
+    std::string version;   // GL_VERSION, e.g. "4.5 (Core Profile) Mesa 22.3.6"
+    std::string mesa() const;     // "22.3.6" from the version string, "" for a driver that is not Mesa
+    std::string summary() const;  // "osmesa, llvmpipe (LLVM 15.0.6, 256 bits), GL 4.5 (Core Profile) Mesa 22.3.6"
+};
+
 class GlContext {
 public:
     virtual ~GlContext() = default;
     virtual std::string backend() const = 0;  // "osmesa", "egl (surfaceless)", "glfw", ...
     std::string renderer() const;             // GL_RENDERER
     std::string version() const;              // GL_VERSION
+    RendererInfo info() const { return {backend(), renderer(), version()}; }
 };
 
 // Loads GL through `get_proc` for the current context and checks for GL 3.3 core or newer.
@@ -26,9 +41,17 @@ public:
 using GlProc = void (*)();
 void load_gl(GlProc (*get_proc)(const char*), const std::string& who);
 
-// "osmesa" or "egl". Throws Error with the reason when the backend is not built in or cannot
-// start here (the message says which library call failed).
-std::unique_ptr<GlContext> create_offscreen_context(const std::string& backend);
+// Whether this build has the OSMesa backend (pkg-config found osmesa when it was configured).
+bool osmesa_built_in();
+
+// The backend an offscreen context gets when none is named: $BUMPLAB_BACKEND ("osmesa" or
+// "egl") when set and not empty, else "osmesa" where built in, else "egl". Throws Error for
+// any other value of the variable.
+std::string default_offscreen_backend();
+
+// "osmesa", "egl", or "" for default_offscreen_backend(). Throws Error with the reason when
+// the backend is not built in or cannot start here (the message says which call failed).
+std::unique_ptr<GlContext> create_offscreen_context(const std::string& backend = "");
 
 // Backend constructors (context_osmesa.cpp, context_egl.cpp).
 std::unique_ptr<GlContext> create_osmesa_context();

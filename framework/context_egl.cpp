@@ -1,8 +1,8 @@
-// The EGL backend: an offscreen OpenGL core context with no window system, on the device
-// platform (EGL_EXT_platform_device: a GPU, or Mesa's software device) or, failing that, on
-// Mesa's surfaceless platform (EGL_MESA_platform_surfaceless). This is OSMesa's successor:
-// Mesa 25.1 removed OSMesa, and GPU machines offer EGL.
-// BUMPLAB_EGL_PLATFORM=device|surfaceless picks one platform only.
+// The EGL backend: an offscreen OpenGL core context with no window system, on Mesa's
+// surfaceless platform (EGL_MESA_platform_surfaceless: llvmpipe with no device at all, the
+// renderer OSMesa had) or, failing that, on the device platform (EGL_EXT_platform_device: a
+// GPU's driver, or Mesa's software device). This is OSMesa's successor: Mesa 25.1 removed
+// OSMesa, and GPU machines offer EGL. BUMPLAB_EGL_PLATFORM=device|surfaceless picks one only.
 #include "framework/context.hpp"
 #include "framework/error.hpp"
 #include "framework/gl.hpp"
@@ -131,13 +131,9 @@ std::unique_ptr<GlContext> create_egl_context() {
     const char* only = std::getenv("BUMPLAB_EGL_PLATFORM");
     const std::string want = only ? only : "";
     std::string why;
-    if (want.empty() || want == "device") {
-        if (has_extension(clients, "EGL_EXT_platform_device")) {
-            if (auto ctx = try_device_platform(why)) return ctx;
-        } else {
-            why += "\n  device: EGL_EXT_platform_device is not offered";
-        }
-    }
+    if (!want.empty() && want != "device" && want != "surfaceless")
+        throw Error("BUMPLAB_EGL_PLATFORM='" + want + "': expected device or surfaceless",
+                    "unset it to try surfaceless, then device");
     if (want.empty() || want == "surfaceless") {
         if (has_extension(clients, "EGL_MESA_platform_surfaceless")) {
             if (auto ctx = try_surfaceless_platform(why)) return ctx;
@@ -145,8 +141,16 @@ std::unique_ptr<GlContext> create_egl_context() {
             why += "\n  surfaceless: EGL_MESA_platform_surfaceless is not offered";
         }
     }
+    if (want.empty() || want == "device") {
+        if (has_extension(clients, "EGL_EXT_platform_device")) {
+            if (auto ctx = try_device_platform(why)) return ctx;
+        } else {
+            why += "\n  device: EGL_EXT_platform_device is not offered";
+        }
+    }
     throw Error("egl: no offscreen OpenGL 3.3 core context could be created:" + why,
-                "install Mesa's EGL (libegl-mesa0) or a GPU driver with EGL, or use --backend osmesa");
+                std::string("install Mesa's EGL (libegl-mesa0) or a GPU driver with EGL") +
+                    (osmesa_built_in() ? ", or use --backend osmesa" : ""));
 }
 
 }  // namespace bumplab
@@ -156,7 +160,8 @@ std::unique_ptr<GlContext> create_egl_context() {
 namespace bumplab {
 std::unique_ptr<GlContext> create_egl_context() {
     throw Error("egl: this build has no EGL backend (pkg-config found no egl)",
-                "install libegl-dev and rebuild, or use --backend osmesa");
+                std::string("install libegl-dev and rebuild") +
+                    (osmesa_built_in() ? ", or use --backend osmesa" : ""));
 }
 }  // namespace bumplab
 

@@ -1,7 +1,13 @@
 // The OSMesa backend: a core-profile context on Mesa's llvmpipe, with no display at all.
+// Where Mesa has no OSMesa (25.1 and later) the build has no BUMPLAB_HAVE_OSMESA and the
+// offscreen default is EGL (context.hpp).
+//
+// This file alone sees <GL/osmesa.h>, and it does not include glad's header (framework/gl.hpp):
+// osmesa.h includes the system's <GL/gl.h>, which glad refuses to sit beside, and from Mesa 25
+// on it declares its functions with GLAPI and APIENTRY, which only <GL/gl.h> defines. The
+// context is made here; every GL entry point is loaded through glad by load_gl (context.cpp).
 #include "framework/context.hpp"
 #include "framework/error.hpp"
-#include "framework/gl.hpp"
 
 #ifdef BUMPLAB_HAVE_OSMESA
 #include <GL/osmesa.h>
@@ -57,8 +63,10 @@ std::unique_ptr<GlContext> create_osmesa_context() { return std::make_unique<Osm
 
 namespace bumplab {
 std::unique_ptr<GlContext> create_osmesa_context() {
-    throw Error("osmesa: this build has no OSMesa backend (pkg-config found no osmesa)",
-                "install libosmesa6-dev and rebuild, or use --backend egl");
+    throw Error("osmesa: this build has no OSMesa backend (pkg-config found no osmesa when it was "
+                "configured; Mesa 25.1 and later have none)",
+                "use --backend egl (this build's default), or install libosmesa6-dev where the "
+                "release has it and configure again");
 }
 }  // namespace bumplab
 

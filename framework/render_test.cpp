@@ -58,15 +58,21 @@ TEST_CASE("offscreen renders are byte-identical run to run, and time changes the
 }
 
 TEST_CASE("EGL renders the same pixels as OSMesa on the same Mesa, or skips with the reason") {
+    if (!bumplab::osmesa_built_in()) {
+        MESSAGE("bumplab-skip: this build has no OSMesa backend to compare EGL with");
+        return;
+    }
     TestScene a, b;
     const bumplab::Image osmesa = bumplab::render_offscreen(a, {}, 96, 64, 1.0, "osmesa");
     bumplab::Image egl;
+    bumplab::RendererInfo made_by;
     try {
-        egl = bumplab::render_offscreen(b, {}, 96, 64, 1.0, "egl");
+        egl = bumplab::render_offscreen(b, {}, 96, 64, 1.0, "egl", std::nullopt, &made_by);
     } catch (const bumplab::Error& e) {
-        MESSAGE("skipped, EGL cannot start here: " << e.what());
+        MESSAGE("bumplab-skip: EGL cannot start here: " << e.what());
         return;
     }
+    CHECK(made_by.backend.rfind("egl (", 0) == 0);
     // Both are llvmpipe from one Mesa build here (REFERENCES.md): no difference expected. A
     // GPU's EGL would differ at edges; that is what the grader's tolerances are for.
     const auto d = bumplab::compare_images(osmesa, egl, 0);

@@ -40,8 +40,10 @@ static Image render_frame(Scene& scene, const SceneDefaults& defaults, const Set
 }
 
 Image render_offscreen(Scene& scene, const SceneContext& ctx, int width, int height, double time,
-                       const std::string& backend, const std::optional<OrbitCamera>& camera) {
+                       const std::string& backend, const std::optional<OrbitCamera>& camera,
+                       RendererInfo* made_by) {
     auto gl = create_offscreen_context(backend);
+    if (made_by) *made_by = gl->info();
     SceneDefaults defaults = scene.defaults();
     if (camera) defaults.camera = *camera;
     scene.init(ctx);
@@ -177,8 +179,10 @@ int run_lab(int argc, char** argv, const LabProgram& program) {
     try {
         if (opt.info) {
             auto gl = create_offscreen_context(opt.backend);
-            std::cout << "backend:  " << gl->backend() << "\nrenderer: " << gl->renderer()
-                      << "\nversion:  " << gl->version() << "\n";
+            const RendererInfo r = gl->info();
+            std::cout << "backend:  " << r.backend << "\nrenderer: " << r.renderer
+                      << "\nversion:  " << r.version << "\nmesa:     " << (r.mesa().empty() ? "(not Mesa)" : r.mesa())
+                      << "\nosmesa:   " << (osmesa_built_in() ? "built in" : "not in this build") << "\n";
             return 0;
         }
         RunOptions::Mode mode = opt.mode;

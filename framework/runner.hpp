@@ -15,6 +15,7 @@
 #include <optional>
 #include <string>
 
+#include "framework/context.hpp"
 #include "framework/image.hpp"
 #include "framework/scene.hpp"
 
@@ -33,10 +34,12 @@ int run_lab(int argc, char** argv, const LabProgram& program);
 // framebuffer. The single drawing path of both modes.
 void draw_frame(Scene& scene, const SceneDefaults& defaults, const Frame& frame);
 
-// Creates an offscreen context (backend "osmesa" or "egl"), inits the scene and renders one
-// frame at `time` with the scene's default camera, or `camera` (--camera). Throws Error.
+// Creates an offscreen context (backend "osmesa", "egl" or "" for the default, context.hpp),
+// inits the scene and renders one frame at `time` with the scene's default camera, or `camera`
+// (--camera). `made_by`, when given, receives what rendered it. Throws Error.
 Image render_offscreen(Scene& scene, const SceneContext& ctx, int width, int height, double time,
-                       const std::string& backend = "osmesa",
-                       const std::optional<OrbitCamera>& camera = std::nullopt);
+                       const std::string& backend = "",
+                       const std::optional<OrbitCamera>& camera = std::nullopt,
+                       RendererInfo* made_by = nullptr);
 
 }  // namespace bumplab

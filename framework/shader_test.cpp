@@ -33,7 +33,7 @@ static std::string write_temp(const std::string& name, const std::string& text) 
 }
 
 TEST_CASE("a compile error names the file and the line, and keeps the driver's log") {
-    auto ctx = bumplab::create_offscreen_context("osmesa");
+    auto ctx = bumplab::create_offscreen_context();
     const std::string vert = write_temp("ok.vert", gltest::kFullscreenVertex);
     const std::string frag = write_temp("broken.frag",
                                         "#version 330 core\n"
@@ -53,7 +53,7 @@ TEST_CASE("a compile error names the file and the line, and keeps the driver's l
 }
 
 TEST_CASE("a link error says so and names both files") {
-    auto ctx = bumplab::create_offscreen_context("osmesa");
+    auto ctx = bumplab::create_offscreen_context();
     const char* vs = "#version 330 core\nin vec3 a_position;\nvoid main() { gl_Position = vec4(a_position, 1); }\n";
     const char* fs = "#version 330 core\nin vec3 v_never_written;\nout vec4 c;\n"
                      "void f();\nvoid main() { f(); c = vec4(v_never_written, 1); }\n";
@@ -62,7 +62,7 @@ TEST_CASE("a link error says so and names both files") {
 }
 
 TEST_CASE("a missing shader file is an Error naming the path") {
-    auto ctx = bumplab::create_offscreen_context("osmesa");
+    auto ctx = bumplab::create_offscreen_context();
     CHECK_THROWS_WITH_AS(bumplab::Shader::from_files("/nonexistent/x.vert", "/nonexistent/x.frag"),
                          doctest::Contains("/nonexistent/x.vert: cannot open"), bumplab::Error);
 }
@@ -74,7 +74,7 @@ TEST_CASE("annotate_shader_log understands Mesa's and NVIDIA's formats") {
 }
 
 TEST_CASE("uniforms reach the program") {
-    auto ctx = bumplab::create_offscreen_context("osmesa");
+    auto ctx = bumplab::create_offscreen_context();
     const bumplab::Image img = gltest::draw_fullscreen(
         4, 4, "#version 330 core\nuniform vec3 u_c;\nout vec4 c;\nvoid main() { c = vec4(u_c, 1); }\n",
         [](bumplab::Shader& s) { s.set("u_c", glm::vec3(1.0f, 0.5f, 0.0f)); });

@@ -16,7 +16,7 @@
 // directions the shader builds from the GL spec's table. Pixel (x, y): face y, texel
 // i = x % 8 and j = x / 8 ... over a 64-wide row.
 TEST_CASE("cube map faces are uploaded in GL order and orientation (textureLod, nearest)") {
-    auto ctx = bumplab::create_offscreen_context("osmesa");
+    auto ctx = bumplab::create_offscreen_context();
     std::array<bumplab::Image, 6> faces;
     for (int f = 0; f < 6; ++f) {
         faces[f] = bumplab::Image(8, 8, 3);
@@ -56,7 +56,7 @@ TEST_CASE("cube map faces are uploaded in GL order and orientation (textureLod, 
 }
 
 TEST_CASE("2D textures: row 0 is t = 0, and the mipmap chain is built") {
-    auto ctx = bumplab::create_offscreen_context("osmesa");
+    auto ctx = bumplab::create_offscreen_context();
     bumplab::Image img(4, 4, 3);
     for (int x = 0; x < 4; ++x) img.at(x, 0)[0] = 255;  // row 0 red
     bumplab::Texture tex = bumplab::Texture::from_image(img);
@@ -89,7 +89,7 @@ static std::vector<std::vector<std::uint8_t>> levels_of(int channels) {
 }
 
 TEST_CASE("2D mipmaps made on the CPU are the bytes of llvmpipe's glGenerateMipmap, every level") {
-    auto ctx = bumplab::create_offscreen_context("osmesa");
+    auto ctx = bumplab::create_offscreen_context();
     unsigned seed = 12345;
     for (const auto& [w, h, c] : std::vector<std::array<int, 3>>{{64, 32, 3}, {16, 16, 4}, {8, 1, 1}, {1, 4, 3}, {128, 128, 3}}) {
         INFO(w << " x " << h << ", " << c << " channels");
@@ -118,7 +118,7 @@ TEST_CASE("2D mipmaps made on the CPU are the bytes of llvmpipe's glGenerateMipm
 }
 
 TEST_CASE("a cube map with faces of different sizes is refused clearly") {
-    auto ctx = bumplab::create_offscreen_context("osmesa");
+    auto ctx = bumplab::create_offscreen_context();
     std::array<bumplab::Image, 6> faces;
     for (auto& f : faces) f = bumplab::Image(4, 4, 3);
     faces[3] = bumplab::Image(4, 2, 3);

@@ -832,6 +832,8 @@ grader::Report grade(const Config& cfg, const Options& opt) {
             r.score = c.passed ? t.points : partial ? std::floor(t.points * c.fraction * 100) / 100 : 0.0;
             r.verdict = c.passed ? "passed" : "failed";
             if (s_it->second.type == "png") {
+                r.renderer_student = student.outputs.renderer;
+                r.renderer_reference = reference.outputs.renderer;
                 const std::string base = "images/" + slug(lab.folder) + "--" + slug(t.name);
                 bumplab::write_png((out / (base + "-yours.png")).string(), s_it->second.image);
                 bumplab::write_png((out / (base + "-reference.png")).string(), r_it->second.image);
@@ -948,6 +950,7 @@ grader::Report grade(const Config& cfg, const Options& opt) {
     }
     for (auto& results : lab_results)
         for (auto& r : results) report.tests.push_back(std::move(r));
+    report.renderers = grader::renderer_lines(report.tests);
     report.execution_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const std::string full = disk_full(work);  // measured before the work folder is removed
     if (!std::getenv("BUMPLAB_KEEP_WORK")) {

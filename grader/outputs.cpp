@@ -19,6 +19,18 @@ static bool safe_name(const std::string& f) {
     return true;
 }
 
+// One field of the manifest's "renderer", as text safe to show: printable ASCII, at most 160
+// bytes. The probe ran the student's code, which could have written anything there.
+static std::string renderer_field(const nlohmann::json& r, const char* key) {
+    if (!r.contains(key) || !r[key].is_string()) return "?";
+    std::string out;
+    for (char c : r[key].get<std::string>()) {
+        if (out.size() >= 160) break;
+        out += (c >= 32 && c < 127) ? c : '?';
+    }
+    return out;
+}
+
 ProbeOutputs read_outputs(const std::string& dir) {
     ProbeOutputs out;
     const fs::path manifest = fs::path(dir) / "manifest.json";
@@ -42,6 +54,11 @@ ProbeOutputs read_outputs(const std::string& dir) {
     if (!j.is_object() || !j.contains("outputs") || !j["outputs"].is_object()) {
         out.error = "manifest.json has no \"outputs\" object";
         return out;
+    }
+    if (j.contains("renderer") && j["renderer"].is_object()) {
+        const nlohmann::json& r = j["renderer"];
+        out.renderer = renderer_field(r, "backend") + ", " + renderer_field(r, "renderer") + ", GL " +
+                       renderer_field(r, "version");
     }
     for (const auto& [name, e] : j["outputs"].items()) {
         try {

@@ -24,9 +24,13 @@ struct Output {
 struct ProbeOutputs {
     std::map<std::string, Output> items;
     std::string error;  // empty when the manifest and every file are well-formed
+    // What rendered the case's images, from the manifest's "renderer" (probe::Writer::renderer):
+    // "backend, GL_RENDERER, GL GL_VERSION", printable ASCII only and capped; "" when the case
+    // rendered nothing or the manifest does not say (reference data made before it did).
+    std::string renderer;
 };
 
-// Caps: manifest 1 MiB, each f32 file 256 MiB, images 8192 x 8192.
+// Caps: manifest 1 MiB, each f32 file 256 MiB, images 8192 x 8192, renderer strings 160 bytes.
 ProbeOutputs read_outputs(const std::string& dir);
 
 }  // namespace grader

@@ -57,8 +57,15 @@ void Writer::mesh(const std::string& name, const bumplab::Mesh& m) {
     }
 }
 
+void Writer::renderer(const bumplab::RendererInfo& info) {
+    renderer_ = {{"backend", info.backend}, {"renderer", info.renderer}, {"version", info.version},
+                 {"mesa", info.mesa()}};
+}
+
 void Writer::finish() {
-    const std::string text = nlohmann::json{{"outputs", outputs_}}.dump(1);
+    nlohmann::json manifest{{"outputs", outputs_}};
+    if (!renderer_.is_null()) manifest["renderer"] = renderer_;
+    const std::string text = manifest.dump(1);
     bumplab::write_file_atomic(dir_ + "/manifest.json", text.data(), text.size());
 }
 

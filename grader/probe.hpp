@@ -20,6 +20,7 @@
 #include <glm/glm.hpp>
 #include <nlohmann/json.hpp>
 
+#include "framework/context.hpp"
 #include "framework/image.hpp"
 #include "framework/mesh.hpp"
 
@@ -44,12 +45,16 @@ public:
     // when the mesh is complete and valid, NAME as a glTF file (type "gltf") that a render
     // case of another tree can take as its input.
     void mesh(const std::string& name, const bumplab::Mesh& m);
+    // What rendered this case's images (manifest.json's "renderer": backend, renderer, version,
+    // mesa), which the grader shows beside each render test: the reference's and the student's.
+    void renderer(const bumplab::RendererInfo& info);
     void finish();  // writes manifest.json; call once, last
     const std::string& dir() const { return dir_; }
 
 private:
     std::string dir_;
     nlohmann::json outputs_ = nlohmann::json::object();
+    nlohmann::json renderer_;  // null until a render case sets it
 };
 
 }  // namespace probe
@@ -58,8 +63,9 @@ private:
 void lab_probe(const probe::Case& c, probe::Writer& out);
 
 namespace probe {
-// Renders the lab's scene offscreen (OSMesa) for a "render" case: params "size" [w, h],
-// "time" (default: the scene's start), "toggles" {name: bool}, "params" {name: number}; the
-// case's lab_dir supplies the shaders and its inputs stand in for the lab's own results.
-bumplab::Image render_case(const Case& c);
+// Renders the lab's scene offscreen (the default backend, context.hpp) for a "render" case:
+// params "size" [w, h], "time" (default: the scene's start), "toggles" {name: bool}, "params"
+// {name: number}; the case's lab_dir supplies the shaders and its inputs stand in for the lab's
+// own results. Writes the image as "render", and what rendered it.
+void render_case(const Case& c, Writer& out);
 }  // namespace probe

@@ -6,7 +6,7 @@ std::unique_ptr<bumplab::Scene> make_lab_scene();
 
 namespace probe {
 
-bumplab::Image render_case(const Case& c) {
+void render_case(const Case& c, Writer& out) {
     auto scene = make_lab_scene();
     const bumplab::SceneDefaults d = scene->defaults();
     bumplab::SceneContext ctx{c.lab_dir, BUMPLAB_SCENE_DIR, d.settings, c.inputs};
@@ -25,7 +25,9 @@ bumplab::Image render_case(const Case& c) {
     }
     const auto size = c.params.value("size", std::vector<int>{d.width, d.height});
     const double time = c.params.value("time", d.start_time);
-    return bumplab::render_offscreen(*scene, ctx, size.at(0), size.at(1), time);
+    bumplab::RendererInfo made_by;
+    out.image("render", bumplab::render_offscreen(*scene, ctx, size.at(0), size.at(1), time, "", std::nullopt, &made_by));
+    out.renderer(made_by);
 }
 
 }  // namespace probe

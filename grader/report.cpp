@@ -4,6 +4,7 @@
 
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -19,6 +20,9 @@ std::string test_output(const TestResult& t) {
     s << t.verdict << "\n";
     for (const auto& m : t.metrics) s << "  " << m << "\n";
     for (const auto& d : t.diagnostics) s << "  likely mistake: " << d << "\n";
+    if (!t.renderer_student.empty() || !t.renderer_reference.empty())
+        s << "  rendered by: yours " << (t.renderer_student.empty() ? "(not recorded)" : t.renderer_student)
+          << "; the reference " << (t.renderer_reference.empty() ? "(not recorded)" : t.renderer_reference) << "\n";
     if (!t.log.empty()) s << "\n" << t.log << "\n";
     return s.str();
 }
@@ -81,6 +85,21 @@ std::string fmt(double v) {
 
 }  // namespace
 
+std::vector<std::string> renderer_lines(const std::vector<TestResult>& tests) {
+    std::set<std::string> yours, reference;
+    for (const auto& t : tests) {
+        if (!t.renderer_student.empty()) yours.insert(t.renderer_student);
+        if (!t.renderer_reference.empty()) reference.insert(t.renderer_reference);
+    }
+    std::vector<std::string> lines;
+    for (const auto& y : yours) lines.push_back("your images were rendered by " + y);
+    for (const auto& x : reference) lines.push_back("the reference images were rendered by " + x);
+    if (!yours.empty() && !reference.empty() && yours != reference)
+        lines.push_back("the renderers differ: the render tests' tolerances absorb what differs between "
+                        "Mesa versions and backends (docs/platforms.md)");
+    return lines;
+}
+
 std::string results_json(const Report& r) {
     nlohmann::json j;
     j["score"] = total(r, false);
@@ -92,16 +111,21 @@ std::string results_json(const Report& r) {
     j["tests"] = nlohmann::json::array();
     int number = 0;
     for (const auto& t : r.tests) {
-        j["tests"].push_back({{"name", t.name},
-                              {"number", std::to_string(++number)},
-                              {"score", t.score},
-                              {"max_score", t.max_score},
-                              {"status", t.passed ? "passed" : "failed"},
-                              {"output", test_output(t)},
-                              {"output_format", "text"},
-                              {"visibility", t.visibility},
-                              {"tags", {t.lab}}});
+        nlohmann::json test = {{"name", t.name},
+                               {"number", std::to_string(++number)},
+                               {"score", t.score},
+                               {"max_score", t.max_score},
+                               {"status", t.passed ? "passed" : "failed"},
+                               {"output", test_output(t)},
+                               {"output_format", "text"},
+                               {"visibility", t.visibility},
+                               {"tags", {t.lab}}};
+        // Gradescope keeps extra_data as it is: what rendered each image, for scripts.
+        if (!t.renderer_student.empty() || !t.renderer_reference.empty())
+            test["extra_data"] = {{"renderer", {{"student", t.renderer_student}, {"reference", t.renderer_reference}}}};
+        j["tests"].push_back(test);
     }
+    if (!r.renderers.empty()) j["extra_data"] = {{"renderers", r.renderers}};
     return j.dump(2) + "\n";
 }
 
@@ -114,6 +138,7 @@ std::string summary_text(const Report& r) {
         per_lab[t.lab].second += t.max_score;
     }
     for (const auto& [lab, sc] : per_lab) s << "  " << lab << ": " << fmt(sc.first) << " / " << fmt(sc.second) << "\n";
+    for (const auto& line : r.renderers) s << "  " << line << "\n";
     for (const auto& t : r.tests)
         if (!t.passed) {
             s << "  FAILED " << t.name << ": " << t.verdict;
@@ -146,6 +171,7 @@ std::string report_html(const Report& r, const std::string& out_dir) {
          "</style></head>\n<body>\n<h1>" << html_escape(r.title) << "</h1>\n<p class=\"total\">Total: <b>"
       << fmt(total(r, false)) << " / " << fmt(total(r, true)) << "</b> points</p>\n";
     for (const auto& n : r.notes) h << "<p class=\"note\">" << html_escape(n) << "</p>\n";
+    for (const auto& n : r.renderers) h << "<p class=\"renderer\">" << html_escape(n) << "</p>\n";
     std::string lab;
     for (const auto& t : r.tests) {
         if (t.lab != lab) {
@@ -166,6 +192,9 @@ std::string report_html(const Report& r, const std::string& out_dir) {
                     h << "<figure><img alt=\"" << caption << "\" src=\"" << data_uri(out_dir, img)
                       << "\"><figcaption>" << caption << "</figcaption></figure>\n";
         }
+        if (!t.renderer_student.empty() || !t.renderer_reference.empty())
+            h << "<p class=\"renderer\">Rendered by: yours " << html_escape(t.renderer_student.empty() ? "(not recorded)" : t.renderer_student)
+              << "; the reference " << html_escape(t.renderer_reference.empty() ? "(not recorded)" : t.renderer_reference) << "</p>\n";
         if (!t.log.empty()) h << "<pre>" << html_escape(t.log) << "</pre>\n";
         h << "</div>\n";
     }

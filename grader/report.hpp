@@ -19,6 +19,9 @@ struct TestResult {
     std::string log;         // compiler or probe output, capped
     // Render tests: PNG paths relative to the report's folder ("images/...").
     std::string image_student, image_reference, image_diff;
+    // Render tests: what made each image (backend, GL_RENDERER, GL version with Mesa's); a
+    // course grading on several machines sees whether two images come from one renderer.
+    std::string renderer_student, renderer_reference;
 };
 
 struct Report {
@@ -26,8 +29,13 @@ struct Report {
     std::vector<TestResult> tests;
     std::vector<std::string> ignored_files;  // submission files no lab's manifest names
     std::vector<std::string> notes;          // sandbox and environment remarks
+    std::vector<std::string> renderers;      // "yours: ..." / "reference: ..." lines (renderer_lines)
     double execution_time = 0;
 };
+
+// The report's renderer lines from its render tests: each distinct renderer of the student's
+// images and of the reference's, and a remark when they differ.
+std::vector<std::string> renderer_lines(const std::vector<TestResult>& tests);
 
 std::string results_json(const Report& r);  // Gradescope's schema
 std::string report_html(const Report& r, const std::string& out_dir);  // images inlined from out_dir

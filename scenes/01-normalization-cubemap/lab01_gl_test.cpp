@@ -12,7 +12,7 @@
 #include "lab_test.hpp"
 
 TEST_CASE("L01.T3 GL samples the uploaded map as normalize(d) in every direction") {
-    auto gl = bumplab::create_offscreen_context("osmesa");
+    auto gl = bumplab::create_offscreen_context();
     bumplab::Texture cube = bumplab::Texture::cube_map(lab01::normalization_cube_map(32));
     // Each pixel of a 128x64 target looks up one direction of a longitude-latitude grid.
     const char* vs = R"(#version 330 core

@@ -41,7 +41,7 @@ void lab_probe(const probe::Case& c, probe::Writer& out) {
     } else if (c.kind == "cubemap") {  // L01.T3: the faces, stacked
         out.image("cubemap", bumplab::stack_cube_faces(lab01::normalization_cube_map(c.params.at("size"))));
     } else if (c.kind == "render") {  // L01.T4 and the whole lab
-        out.image("render", probe::render_case(c));
+        probe::render_case(c, out);
     } else {
         throw bumplab::Error("lab 01 probe: unknown case kind '" + c.kind + "'");
     }

@@ -35,7 +35,7 @@ void lab_probe(const probe::Case& c, probe::Writer& out) {
         }
         out.image("normal_map", lab02::normal_map(heights, size, c.params.value("scale", lab02::kBumpScale)));
     } else if (c.kind == "render") {
-        out.image("render", probe::render_case(c));
+        probe::render_case(c, out);
     } else {
         throw bumplab::Error("lab 02 probe: unknown case kind '" + c.kind + "'");
     }

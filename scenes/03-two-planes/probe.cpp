@@ -93,7 +93,7 @@ void lab_probe(const probe::Case& c, probe::Writer& out) {
         }
         out.floats("rotations", m, 9);
     } else if (c.kind == "render") {
-        out.image("render", probe::render_case(c));
+        probe::render_case(c, out);
     } else {
         throw bumplab::Error("lab 03 probe: unknown case kind '" + c.kind + "'");
     }

@@ -117,7 +117,7 @@ TEST_CASE("L04.T6 the light vector reaches the fragments in the torus's tangent 
 TEST_CASE("L04.T6 the vertex shader takes the bitangent's sign from the tangent's w") {
     // A square facing the camera whose vertices carry a tilted frame, N = (0, 0.6, 0.8) and
     // T = (1, 0, 0), with w = +1 and then w = -1 (a mirrored texture, as lab 05's meshes have).
-    auto gl = bumplab::create_offscreen_context("osmesa");
+    auto gl = bumplab::create_offscreen_context();
     bumplab::Shader shader = bumplab::Shader::from_files(labtest::lab_dir() + "/torus.vert",
                                                          labtest::lab_dir() + "/torus.frag");
     const glm::vec3 n(0, 0.6f, 0.8f), t(1, 0, 0), light(0.3f, 0.8f, 1.5f);

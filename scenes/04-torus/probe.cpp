@@ -125,7 +125,7 @@ void lab_probe(const probe::Case& c, probe::Writer& out) {
         // exactly two triangles.
         out.floats("triangles", {float(triangles), float(stray), float(not_two)}, 3);
     } else if (c.kind == "render") {
-        out.image("render", probe::render_case(c));
+        probe::render_case(c, out);
     } else {
         throw bumplab::Error("lab 04 probe: unknown case kind '" + c.kind + "'");
     }

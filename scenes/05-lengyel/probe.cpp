@@ -197,7 +197,7 @@ void lab_probe(const probe::Case& c, probe::Writer& out) {
         out.mesh("mesh", m);
         if (!groups.empty()) out.floats("mesh.groups", groups, 1);
     } else if (c.kind == "render") {
-        out.image("render", probe::render_case(c));
+        probe::render_case(c, out);
     } else {
         throw bumplab::Error("lab 05 probe: unknown case kind '" + c.kind + "'");
     }

@@ -101,7 +101,7 @@ void lab_probe(const probe::Case& c, probe::Writer& out) {
         out.floats("differences", lab06::frame_angle_differences(m, l), 1);
         out.floats("lengyel.groups", vertex_groups(valid_args(p)), 1);
     } else if (c.kind == "render") {
-        out.image("render", probe::render_case(c));
+        probe::render_case(c, out);
     } else {
         throw bumplab::Error("lab 06 probe: unknown case kind '" + c.kind + "'");
     }

@@ -41,8 +41,8 @@ EXCLUDE_FILES = {"cmake/StudentKitTest.cmake", "cmake/GradescopeTest.cmake", "cm
 # Packages of ./bumplab's list that grading on Gradescope does not install, and why.
 NOT_INSTALLED = {
     "python3-glad": "the GL loader is generated here and shipped in gradescope/glad/ (Ubuntu 22.04 has only glad 0.1)",
-    "xvfb": "windows only; the grader renders offscreen (OSMesa)",
-    "xauth": "windows only; the grader renders offscreen (OSMesa)",
+    "xvfb": "windows only; the grader renders offscreen (OSMesa or EGL)",
+    "xauth": "windows only; the grader renders offscreen (OSMesa or EGL)",
     "libbenchmark-dev": "the benchmarks (bench/) are not in the zip",
 }
 # The glad call of framework/CMakeLists.txt; tools/gradescope/glad_bundled.sh checks that the
@@ -98,7 +98,8 @@ def main():
     ap.add_argument("--root", required=True)
     ap.add_argument("--out", required=True)
     ap.add_argument("--labs", required=True, help="lab folders, comma-separated")
-    ap.add_argument("--packages", required=True, help="./bumplab's Debian packages, space-separated")
+    ap.add_argument("--packages", required=True,
+                    help="./bumplab's Debian packages, space-separated; NAME? where the image's release may lack it")
     a = ap.parse_args()
     root = os.path.abspath(a.root)
     labs = [l for l in a.labs.split(",") if l]
@@ -107,7 +108,7 @@ def main():
             fail(f"lab {lab} has no grader probe (scenes/{lab}/probe.cpp)", "choose labs the grader can grade")
         if not os.path.isdir(os.path.join(root, "solutions", lab)):
             fail(f"solutions/{lab} is missing", "the autograder grades against the reference solutions: pack from the instructors' tree")
-    packages = [p for p in a.packages.split() if p not in NOT_INSTALLED]
+    packages = [p for p in a.packages.split() if p.rstrip("?") not in NOT_INSTALLED]
     out = os.path.abspath(a.out)
     if os.path.isdir(out):
         fail(f"{out} is a folder", "give --out a file name such as autograder.zip")

@@ -29,17 +29,30 @@ if [ -r /etc/os-release ]; then
 fi
 
 # --- 1. packages ---------------------------------------------------------------------------
+# A name ending in "?" is installed only where the image's release has it: libosmesa6-dev (Mesa
+# 25.1 removed OSMesa; without it the grader renders with EGL, framework/context.hpp).
 mapfile -t packages < <(grep -v '^\s*\(#\|$\)' "$SOURCE/gradescope/packages.txt")
 missing=()
+optional=()
 for p in "${packages[@]}"; do
-  status="$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)"
-  [ "$status" = "install ok installed" ] || missing+=("$p")
+  status="$(dpkg-query -W -f='${Status}' "${p%\?}" 2>/dev/null || true)"
+  [ "$status" = "install ok installed" ] && continue
+  case "$p" in *\?) optional+=("${p%\?}") ;; *) missing+=("$p") ;; esac
 done
-if [ ${#missing[@]} -gt 0 ]; then
-  [ "$(id -u)" -eq 0 ] || die "missing packages ${missing[*]}, and not root: run as root, or apt-get install -y ${missing[*]}"
-  say "installing ${missing[*]}"
+if [ ${#missing[@]} -gt 0 ] || [ ${#optional[@]} -gt 0 ]; then
+  [ "$(id -u)" -eq 0 ] || die "missing packages ${missing[*]} ${optional[*]}, and not root: run as root, or apt-get install -y ${missing[*]} ${optional[*]}"
   export DEBIAN_FRONTEND=noninteractive
   apt-get update -qq || die "apt-get update failed (no network while the image is built?)"
+  for p in "${optional[@]}"; do
+    if [ -n "$(apt-cache policy "$p" 2>/dev/null | sed -n 's/^ *Candidate: *//p' | grep -v '(none)')" ]; then
+      missing+=("$p")
+    else
+      say "$p is not in this release (${PRETTY_NAME:-unknown}): skipped, the grader renders with EGL"
+    fi
+  done
+fi
+if [ ${#missing[@]} -gt 0 ]; then
+  say "installing ${missing[*]}"
   # One at a time after a failed batch, so that the message names the package that does not exist.
   if ! apt-get install -y -qq --no-install-recommends "${missing[@]}"; then
     for p in "${missing[@]}"; do
