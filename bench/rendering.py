@@ -2,13 +2,14 @@
 the frame rate of its demo scene at 800x600 on llvmpipe with the machine's cores.
 
 Figures (docs/performance.md):
-  render labNN 512x512, start to PNG      target <= 0.3 s (the reference's scene, OSMesa;
+  render labNN 512x512, start to PNG      target <= 0.3 s (the reference's scene, the default
+                                          offscreen backend: OSMesa, or EGL without it;
                                           median of 3, --quick: of 1 after a warm-up)
   frames labNN 800x600                   target >= 60 fps (offscreen --frames N: N frames
                                           into one framebuffer, glFinish after each; the
                                           first frame, with the shader compiles, not counted)
-The baseline for start-up is an executable that only creates the OSMesa context and exits
-(`labNN_solution --info`).
+The baseline for start-up is an executable that only creates the offscreen context and exits
+(`labNN_solution --info`, which also names the backend the rows used).
 """
 import os
 import re
@@ -47,13 +48,15 @@ def main():
         exe0 = os.path.join(bin_dir, f"lab{labs[0]}{tree}")
         timed([exe0, "--info"], env)  # warm the page cache
         info = statistics.median(timed([exe0, "--info"], env)[0] for _ in range(3))
+        said = subprocess.run([exe0, "--info"], stdout=subprocess.PIPE, text=True, env=env).stdout
+        backend = (re.findall(r"^backend: *(.*)$", said, re.M) or ["?"])[0]
         for n in labs:
             exe = os.path.join(bin_dir, f"lab{n}{tree}")
             png = os.path.join(tmp, f"lab{n}.png")
             timed([exe, "--out", png, "--size", "512x512"], env)  # warm-up
             start = statistics.median(timed([exe, "--out", png, "--size", "512x512"], env)[0] for _ in range(runs))
             row(f"render lab{n} 512x512, start to PNG", start, "s", "<= 0.3",
-                f"start + OSMesa context only {fmt(info)} s", f"lab{n}{tree} --out X.png --size 512x512")
+                f"start + {backend} context only {fmt(info)} s", f"lab{n}{tree} --out X.png --size 512x512")
             _, err = timed([exe, "--out", png, "--size", "800x600", "--frames", str(frames)], env)
             m = re.search(r"then ([0-9.]+) ms per frame \(([0-9.]+) fps\)", err)
             first = re.search(r"first ([0-9.]+) ms", err)
