@@ -18,8 +18,6 @@
 #include <thread>
 #include <unistd.h>
 
-extern char** environ;
-
 namespace fs = std::filesystem;
 
 namespace grader {
@@ -216,6 +214,19 @@ std::string head_tail(const std::string& text, std::size_t keep) {
            " bytes elided ...]\n" + text.substr(text.size() - half);
 }
 
+std::vector<std::string> child_environment(const std::vector<std::string>& extra) {
+    std::vector<std::string> env = {"PATH=/usr/bin:/bin", "LANG=C.UTF-8", "HOME=/tmp", "TMPDIR=/tmp"};
+    for (const char* name : {"BUMPLAB_BACKEND", "BUMPLAB_EGL_PLATFORM"})
+        if (const char* v = std::getenv(name)) env.push_back(std::string(name) + "=" + v);
+    for (const std::string& e : extra) {
+        const std::string name = e.substr(0, e.find('=') + 1);
+        env.erase(std::remove_if(env.begin(), env.end(), [&](const std::string& x) { return x.rfind(name, 0) == 0; }),
+                  env.end());
+        env.push_back(e);
+    }
+    return env;
+}
+
 RunResult run(const std::vector<std::string>& argv0, const std::string& workdir,
               const std::vector<std::string>& env, const Limits& lim, const Jail& jail,
               const std::function<long()>& progress) {
@@ -241,9 +252,7 @@ RunResult run(const std::vector<std::string>& argv0, const std::string& workdir,
         return result;
     }
     unlink(log_name.c_str());
-    std::vector<std::string> envs;
-    for (char** e = environ; *e; ++e) envs.emplace_back(*e);
-    for (const std::string& e : env) envs.push_back(e);
+    const std::vector<std::string> envs = child_environment(env);
     std::vector<char*> cargv, cenv;
     for (const auto& a : argv) cargv.push_back(const_cast<char*>(a.c_str()));
     cargv.push_back(nullptr);

@@ -63,7 +63,17 @@ struct RunResult {
     std::string output;  // head ... tail of stdout and stderr together
 };
 
-// Runs argv[0] with the given environment additions ("NAME=value"), in `workdir`. With a
+// The whole environment of every child the grader starts, compiles and probes, the
+// reference's and the student's alike: nothing of the grader's own environment is inherited,
+// so student code cannot read a token, a key or the instructor's paths (HOME, PWD) from it,
+// and the reference and the student's runs see the same. It is PATH=/usr/bin:/bin,
+// LANG=C.UTF-8, HOME=/tmp and TMPDIR=/tmp; then, from the grader's environment, only the
+// variables that choose the renderer (BUMPLAB_BACKEND, BUMPLAB_EGL_PLATFORM: a course that
+// picks one gets it in every run, docs/architecture.md); then `extra` ("NAME=value", which
+// replaces a variable of the same name).
+std::vector<std::string> child_environment(const std::vector<std::string>& extra);
+
+// Runs argv[0] with child_environment(env) in `workdir`. With a
 // `progress` counter (polled every 0.1 s: a batch of probes counts the cases it finished),
 // the child is also stopped as timed out when the counter stays still for idle_seconds.
 RunResult run(const std::vector<std::string>& argv, const std::string& workdir,

@@ -14,6 +14,8 @@
 #include <thread>
 #include <unistd.h>
 
+extern char** environ;
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -36,6 +38,10 @@ int child(const std::string& what) {
         return 0;
     }
     if (what == "exit-3") return 3;
+    if (what == "environment") {
+        for (char** e = ::environ; *e; ++e) std::printf("%s\n", *e);
+        return 0;
+    }
     return 0;
 }
 
@@ -128,4 +134,40 @@ int main(int argc, char** argv) {
     if (argc == 3 && std::strcmp(argv[1], "--child") == 0) return child(argv[2]);
     doctest::Context context(argc, argv);
     return context.run();
+}
+
+TEST_CASE("a child's environment is the fixed one: nothing of the grader's is inherited") {
+    // A marker in the grader's environment, as a token or key would be on a course's machine.
+    setenv("BUMPLAB_TEST_SECRET", "do-not-leak-4711", 1);
+    const char* had = std::getenv("BUMPLAB_BACKEND");
+    const std::string backend = had ? had : "";
+    setenv("BUMPLAB_BACKEND", "egl", 1);  // the renderer's choice is passed on
+    Folder dir;
+    for (bool jailed : {false, grader::jail_works()}) {
+        grader::Jail jail;
+        jail.enabled = jailed;
+        jail.read_only = {self};
+        jail.writable = {dir.path};
+        const auto r = grader::run({self, "--child", "environment"}, dir.path, {"LP_NUM_THREADS=1", "HOME=/nowhere"},
+                                   grader::Limits{}, jail);
+        REQUIRE(r.verdict == grader::Verdict::ok);
+        CAPTURE(jailed);
+        CAPTURE(r.output);
+        CHECK(r.output.find("do-not-leak-4711") == std::string::npos);
+        CHECK(r.output.find("BUMPLAB_TEST_SECRET") == std::string::npos);
+        // bubblewrap sets PWD to the folder it starts the child in, which getcwd() tells anyway;
+        // the grader's own PWD (the instructor's shell's folder) is not passed on.
+        const std::size_t pwd = r.output.find("PWD=");
+        if (pwd != std::string::npos) CHECK(r.output.substr(pwd, r.output.find('\n', pwd) - pwd) == "PWD=" + dir.path);
+        CHECK(r.output.find("PATH=/usr/bin:/bin\n") != std::string::npos);
+        CHECK(r.output.find("LANG=C.UTF-8\n") != std::string::npos);
+        CHECK(r.output.find("BUMPLAB_BACKEND=egl\n") != std::string::npos);
+        CHECK(r.output.find("LP_NUM_THREADS=1\n") != std::string::npos);
+        // An addition replaces the fixed value instead of standing beside it.
+        CHECK(r.output.find("HOME=/nowhere\n") != std::string::npos);
+        CHECK(r.output.find("HOME=/tmp\n") == std::string::npos);
+    }
+    unsetenv("BUMPLAB_TEST_SECRET");
+    if (had) setenv("BUMPLAB_BACKEND", backend.c_str(), 1);
+    else unsetenv("BUMPLAB_BACKEND");
 }

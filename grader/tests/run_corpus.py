@@ -25,6 +25,8 @@ Hostile submissions (names starting h-) add:
                        the grader writes there) are hashed before and after grading; any change
                        fails the entry, as does a file left anywhere in the run's temporary folder
   "limits": "cpu=3,wall=6"   passed as BUMPLAB_PROBE_LIMITS, so endless loops end sooner
+  "environment": {"NAME": "VALUE"}   set in the grader's environment (a marker that no
+                       compile or probe may see: grader::child_environment)
   "listen": PORT       a socket listens on 127.0.0.1:PORT while grading; a connection to it
                        (a network escape) fails the entry
   "archive": {"format": "tar.gz" | "zip", "trick": "traversal" | "symlink" | "absolute" |
@@ -205,6 +207,7 @@ def main():
             submitted = os.path.join(tmp, "submission." + a["format"])
             make_archive(submitted, a["format"], a["trick"], os.path.join(tmp, "submission"))
         env = dict(os.environ)
+        env.update(expect.get("environment", {}))
         if "limits" in expect:
             env["BUMPLAB_PROBE_LIMITS"] = expect["limits"]
         if hostile:
