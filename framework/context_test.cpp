@@ -106,7 +106,7 @@ TEST_CASE("EGL offscreen context starts, surfaceless first, or the reason is cle
         // A machine without EGL: the message must say which call failed and what to do.
         CHECK(std::strstr(e.what(), "egl") != nullptr);
         CHECK(std::strstr(e.what(), "hint:") != nullptr);
-        MESSAGE("bumplab-skip: EGL cannot start here: " << e.what());
+        MESSAGE("bumplab-skip: EGL cannot start here: " << std::string(e.what()));
         return;
     }
     CHECK(ctx->backend().rfind("egl (", 0) == 0);
@@ -120,7 +120,7 @@ TEST_CASE("EGL offscreen context starts, surfaceless first, or the reason is cle
             auto one = bumplab::create_offscreen_context("egl");
             CHECK(one->backend().find(platform) != std::string::npos);
         } catch (const bumplab::Error& e) {
-            MESSAGE("EGL platform " << platform << " cannot start here: " << e.what());
+            MESSAGE("EGL platform " << std::string(platform) << " cannot start here: " << std::string(e.what()));
         }
     }
     ScopedEnv env("BUMPLAB_EGL_PLATFORM", "wayland");

@@ -69,7 +69,7 @@ TEST_CASE("EGL renders the same pixels as OSMesa on the same Mesa, or skips with
     try {
         egl = bumplab::render_offscreen(b, {}, 96, 64, 1.0, "egl", std::nullopt, &made_by);
     } catch (const bumplab::Error& e) {
-        MESSAGE("bumplab-skip: EGL cannot start here: " << e.what());
+        MESSAGE("bumplab-skip: EGL cannot start here: " << std::string(e.what()));
         return;
     }
     CHECK(made_by.backend.rfind("egl (", 0) == 0);

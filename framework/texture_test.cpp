@@ -4,6 +4,9 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
 #include <vector>
 
 #include "framework/context.hpp"
@@ -88,8 +91,23 @@ static std::vector<std::vector<std::uint8_t>> levels_of(int channels) {
     }
 }
 
-TEST_CASE("2D mipmaps made on the CPU are the bytes of llvmpipe's glGenerateMipmap, every level") {
+// The CPU's mipmaps reproduce the box filter of llvmpipe's glGenerateMipmap as it was in Mesa
+// 22.3 and 25.0 byte for byte (measured: Debian 12's 22.3.6, Debian 13's 25.0.7). Mesa 26.1
+// (Debian forky) rounds its averages otherwise: there its level l differs from ours by at most
+// l levels (each halving adds at most one of rounding between two box filters; measured: at
+// most 3 at level 5 of 64 x 32), which is what the check allows on a Mesa that is not known to
+// match. The renders use the CPU's mipmaps on every Mesa, so they do not change with it.
+static bool mipmaps_known_identical(const std::string& mesa) {
+    int major = 0, minor = 0;
+    if (std::sscanf(mesa.c_str(), "%d.%d", &major, &minor) != 2) return false;
+    return (major == 22 && minor == 3) || (major == 25 && minor == 0);
+}
+
+TEST_CASE("2D mipmaps made on the CPU: llvmpipe's glGenerateMipmap's bytes on Mesa 22.3 and 25.0, within rounding on others") {
     auto ctx = bumplab::create_offscreen_context();
+    const bumplab::RendererInfo info = ctx->info();
+    const bool exact = info.renderer.rfind("llvmpipe", 0) == 0 && mipmaps_known_identical(info.mesa());
+    MESSAGE(info.summary() << std::string(exact ? ": every level must be identical" : ": level l within l of the driver's"));
     unsigned seed = 12345;
     for (const auto& [w, h, c] : std::vector<std::array<int, 3>>{{64, 32, 3}, {16, 16, 4}, {8, 1, 1}, {1, 4, 3}, {128, 128, 3}}) {
         INFO(w << " x " << h << ", " << c << " channels");
@@ -112,7 +130,15 @@ TEST_CASE("2D mipmaps made on the CPU are the bytes of llvmpipe's glGenerateMipm
         CHECK(ours.size() == std::size_t(std::log2(std::max(w, h))) + 1);
         for (std::size_t l = 0; l < gl.size(); ++l) {
             CAPTURE(l);
-            CHECK(ours[l] == gl[l]);
+            if (exact) {
+                CHECK(ours[l] == gl[l]);
+                continue;
+            }
+            REQUIRE(ours[l].size() == gl[l].size());
+            int largest = 0;
+            for (std::size_t i = 0; i < gl[l].size(); ++i) largest = std::max(largest, std::abs(int(ours[l][i]) - int(gl[l][i])));
+            CAPTURE(largest);
+            CHECK(largest <= int(l));
         }
     }
 }
