@@ -43,6 +43,15 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tangents.cpp)
   target_link_libraries(bumplab_tangents PUBLIC bumplab_core PRIVATE Threads::Threads)
   target_compile_options(bumplab_tangents PRIVATE -Wall -Wextra)
 endif()
+# --- MikkTSpace tangents (mikktspace.hpp): glTF's default method, beside Lengyel's for lab 05's
+# comparison. Instructors' copy only, like tangents.cpp: a student kit has no target.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mikktspace.cpp)
+  find_package(Threads REQUIRED)
+  add_library(bumplab_mikktspace STATIC mikktspace.cpp)
+  target_link_libraries(bumplab_mikktspace PUBLIC bumplab_core PRIVATE Threads::Threads)
+  target_compile_options(bumplab_mikktspace PRIVATE -Wall -Wextra)
+  set_target_properties(bumplab_mikktspace PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
 
 # --- GL layer: contexts, shaders, textures, GPU meshes, the scene runner.
 add_library(bumplab_gl STATIC
@@ -112,4 +121,21 @@ if(TARGET bumplab_tangents)
     target_compile_definitions(tangents_test PRIVATE BUMPLAB_LAB_REFERENCE=1)
   endif()
   doctest_discover_tests(tangents_test TEST_PREFIX "framework: ")
+endif()
+
+# generate_mikktspace against MikkTSpace itself: the npm package mikktspace (WebAssembly) run by
+# tools/mikktspace-peer/peer.js under node, installed by ./bumplab; without node or the package
+# the comparisons print "bumplab-skip: ..." and ctest reports them skipped.
+if(TARGET bumplab_mikktspace)
+  find_program(BUMPLAB_NODE_EXECUTABLE node)
+  if(NOT BUMPLAB_NODE_EXECUTABLE)
+    set(BUMPLAB_NODE_EXECUTABLE "")
+  endif()
+  add_executable(mikktspace_test mikktspace_test.cpp)
+  target_link_libraries(mikktspace_test PRIVATE bumplab_mikktspace bumplab_meshio bumplab_test_main)
+  target_compile_definitions(mikktspace_test PRIVATE BUMPLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    BUMPLAB_GLTF_ASSETS="${CMAKE_SOURCE_DIR}/../shared/assets/gltf"
+    BUMPLAB_NODE="${BUMPLAB_NODE_EXECUTABLE}" BUMPLAB_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
+  doctest_discover_tests(mikktspace_test TEST_PREFIX "framework: "
+    PROPERTIES SKIP_REGULAR_EXPRESSION "bumplab-skip:")
 endif()

@@ -46,6 +46,9 @@ EXCLUDED = {
     "framework/tangents.hpp": "the fast reference tangent generator: lab 05's solution, multi-threaded",
     "framework/tangents.cpp": "the fast reference tangent generator: lab 05's solution, multi-threaded",
     "framework/tangents_test.cpp": "its test against lab 05's reference",
+    "framework/mikktspace.hpp": "the MikkTSpace generator: instructors' code beside the fast Lengyel one",
+    "framework/mikktspace.cpp": "the MikkTSpace generator: instructors' code beside the fast Lengyel one",
+    "framework/mikktspace_test.cpp": "its test against MikkTSpace's WebAssembly build",
 }
 # docs/ holds the instructors' and developers' pages too: the kit takes only these.
 DOCS_INCLUDED = ["docs/labs", "docs/images", "docs/architecture.md", "docs/reading-the-report.md"]

@@ -1,0 +1,327 @@
+// MikkTSpace tangents (mikktspace.hpp): the steps numbered there, in that order. Written from
+// the method's description; floats throughout, as the reference computes, so that the
+// comparison with it (mikktspace_test.cpp) is limited by rounding, not by precision.
+#include "framework/mikktspace.hpp"
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <thread>
+
+#include "framework/error.hpp"
+
+namespace bumplab {
+namespace {
+
+constexpr std::uint32_t kNone = 0xffffffffu;
+
+// The reference's test for "not zero": larger in magnitude than the smallest normal float.
+inline bool not_zero(float x) { return std::fabs(x) > FLT_MIN; }
+inline bool not_zero(glm::vec3 v) { return not_zero(v.x) || not_zero(v.y) || not_zero(v.z); }
+inline glm::vec3 normalized(glm::vec3 v) { return v * (1.0f / glm::length(v)); }
+// v without its component along n, normalized when anything is left of it.
+inline glm::vec3 project(glm::vec3 v, glm::vec3 n) {
+    v = v - n * glm::dot(n, v);
+    return not_zero(v) ? normalized(v) : v;
+}
+
+// body(begin, end) on [0, n) cut into `threads` contiguous ranges, the calling thread taking
+// the first one.
+template <typename Body>
+void parallel_for(unsigned threads, std::size_t n, const Body& body) {
+    if (threads <= 1 || n < 2) {
+        body(std::size_t(0), n);
+        return;
+    }
+    std::vector<std::thread> pool;
+    for (unsigned k = 1; k < threads; ++k)
+        pool.emplace_back(body, n * k / threads, n * (k + 1) / threads);
+    body(std::size_t(0), n / threads);
+    for (std::thread& t : pool) t.join();
+}
+
+// Step 1. rep[v]: the first vertex with exactly v's position, normal and texture coordinate
+// (float equality: -0 equals +0, so both hash as +0). An open-addressing table of vertex
+// numbers, twice the vertex count or more.
+std::vector<std::uint32_t> weld(const Mesh& m) {
+    const std::size_t V = m.positions.size();
+    auto key = [&](std::size_t v, std::uint32_t out[8]) {
+        const float f[8] = {m.positions[v].x, m.positions[v].y, m.positions[v].z,
+                            m.normals[v].x,   m.normals[v].y,   m.normals[v].z,
+                            m.texcoords[v].x, m.texcoords[v].y};
+        for (int i = 0; i < 8; ++i) {
+            const float x = f[i] == 0.0f ? 0.0f : f[i];
+            std::memcpy(&out[i], &x, 4);
+        }
+    };
+    std::size_t size = 16;
+    while (size < 2 * V) size *= 2;
+    std::vector<std::uint32_t> table(size, kNone), rep(V);
+    for (std::size_t v = 0; v < V; ++v) {
+        std::uint32_t k[8];
+        key(v, k);
+        std::uint64_t h = 0x9e3779b97f4a7c15ull;
+        for (std::uint32_t x : k) h = (h ^ x) * 0xff51afd7ed558ccdull, h ^= h >> 32;
+        for (std::size_t s = h & (size - 1);; s = (s + 1) & (size - 1)) {
+            const std::uint32_t u = table[s];
+            if (u == kNone) {
+                table[s] = static_cast<std::uint32_t>(v);
+                rep[v] = static_cast<std::uint32_t>(v);
+                break;
+            }
+            std::uint32_t ku[8];
+            key(u, ku);
+            if (std::memcmp(k, ku, sizeof k) == 0) {
+                rep[v] = u;
+                break;
+            }
+        }
+    }
+    return rep;
+}
+
+// Step 3's per-face data.
+struct Face {
+    glm::vec3 os{0.0f};     // direction of +s across the face, unit (or zero)
+    bool positive = false;  // UV area > 0 (changed in the walk for an unoriented face)
+    bool unoriented = true;
+};
+
+Face face_of(const glm::vec3 p[3], const glm::vec2 uv[3]) {
+    Face f;
+    const float s21 = uv[1].x - uv[0].x, t21 = uv[1].y - uv[0].y;
+    const float s31 = uv[2].x - uv[0].x, t31 = uv[2].y - uv[0].y;
+    const glm::vec3 d1 = p[1] - p[0], d2 = p[2] - p[0];
+    const float area = s21 * t31 - t21 * s31;  // twice the signed UV area
+    const glm::vec3 os = t31 * d1 - t21 * d2;  // Lengyel's sdir times the area
+    const glm::vec3 ot = s21 * d2 - s31 * d1;  // tdir times the area
+    f.positive = area > 0.0f;
+    if (not_zero(area)) {
+        const float sign = f.positive ? 1.0f : -1.0f, abs_area = std::fabs(area);
+        const float len_s = glm::length(os), len_t = glm::length(ot);
+        if (not_zero(len_s)) f.os = os * (sign / len_s);
+        // The magnitudes |Os| / |area| and |Ot| / |area| (the lengths of Lengyel's sdir and
+        // tdir): a face with either zero fixes no frame.
+        f.unoriented = !(not_zero(len_s / abs_area) && not_zero(len_t / abs_area));
+    }
+    return f;
+}
+
+}  // namespace
+
+std::vector<glm::vec4> mikktspace_corner_tangents(const Mesh& m, const MikkTSpaceOptions& options,
+                                                  MikkTSpaceStats* stats) {
+    const std::size_t V = m.positions.size(), T = m.indices.size() / 3;
+    if (m.normals.size() != V || m.texcoords.size() != V)
+        throw Error("mikktspace: the mesh needs a normal and a texture coordinate per vertex",
+                    "compute normals first, or give the mesh TEXCOORD_0");
+    if (m.indices.size() % 3 != 0) throw Error("mikktspace: the index count is not a multiple of 3");
+    for (std::uint32_t i : m.indices)
+        if (i >= V) throw Error("mikktspace: an index is out of range (" + std::to_string(i) + ")");
+    MikkTSpaceStats st;
+    unsigned threads = options.threads ? options.threads : std::thread::hardware_concurrency();
+    threads = unsigned(std::max<std::size_t>(
+        1, std::min<std::size_t>(std::max(1u, threads),
+                                 T / std::max<std::size_t>(1, options.min_triangles_per_thread))));
+    st.threads = threads;
+
+    // Step 1: welded vertex per corner.
+    const std::vector<std::uint32_t> rep = weld(m);
+    // Step 2: degenerate faces (two corners at one position) go to the end, by the reference's
+    // swaps (a later good face takes a degenerate one's place), which fixes the order of the
+    // good ones for step 4's walk and step 6's "first good corner".
+    const std::uint32_t* idx = m.indices.data();
+    auto degenerate = [&](std::size_t t) {
+        const glm::vec3 &a = m.positions[idx[3 * t]], &b = m.positions[idx[3 * t + 1]],
+                        &c = m.positions[idx[3 * t + 2]];
+        return a == b || a == c || b == c;
+    };
+    std::vector<std::uint32_t> slot(T);
+    std::vector<char> bad(T);
+    for (std::size_t t = 0; t < T; ++t) slot[t] = std::uint32_t(t), bad[t] = degenerate(t);
+    std::size_t next = 0, good = T;
+    for (std::size_t t = 0; t < T; ++t) {
+        if (!bad[slot[t]]) {
+            next = std::max(next, t + 2);
+            continue;
+        }
+        while (next < T && bad[slot[next]]) ++next;
+        if (next >= T) {
+            good = t;
+            break;
+        }
+        std::swap(slot[t], slot[next++]);
+    }
+    st.degenerate_triangles = T - good;
+    // Welded vertex of each slot's corners.
+    std::vector<std::uint32_t> sv(3 * T);
+    for (std::size_t f = 0; f < T; ++f)
+        for (int k = 0; k < 3; ++k) sv[3 * f + k] = rep[idx[3 * slot[f] + k]];
+
+    // Step 3, on threads.
+    std::vector<Face> faces(good);
+    parallel_for(threads, good, [&](std::size_t lo, std::size_t hi) {
+        for (std::size_t f = lo; f < hi; ++f) {
+            const std::uint32_t* c = idx + 3 * slot[f];
+            const glm::vec3 p[3] = {m.positions[c[0]], m.positions[c[1]], m.positions[c[2]]};
+            const glm::vec2 uv[3] = {m.texcoords[c[0]], m.texcoords[c[1]], m.texcoords[c[2]]};
+            faces[f] = face_of(p, uv);
+        }
+    });
+    for (const Face& f : faces) st.unoriented_triangles += f.unoriented;
+
+    // Edge neighbours: across[3f + k] is the good face on the other side of face f's edge from
+    // corner k to corner k + 1, found among the faces at the edge's end vertex that have the
+    // same edge the other way round (consistently wound neighbours only); the first unpaired
+    // one in slot order where an edge has more than two faces.
+    std::vector<std::uint32_t> start(V + 1, 0), around(3 * good);
+    for (std::size_t c = 0; c < 3 * good; ++c) ++start[sv[c] + 1];
+    for (std::size_t v = 0; v < V; ++v) start[v + 1] += start[v];
+    {
+        std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+        for (std::size_t c = 0; c < 3 * good; ++c) around[fill[sv[c]]++] = std::uint32_t(c);
+    }
+    std::vector<std::uint32_t> across(3 * good, kNone);
+    for (std::size_t f = 0; f < good; ++f)
+        for (int k = 0; k < 3; ++k) {
+            if (across[3 * f + k] != kNone) continue;
+            const std::uint32_t a = sv[3 * f + k], b = sv[3 * f + (k + 1) % 3];
+            for (std::uint32_t i = start[b]; i < start[b + 1]; ++i) {
+                const std::uint32_t q = around[i], g = q / 3, j = q % 3;
+                if (g == f || across[q] != kNone || sv[3 * g + (j + 1) % 3] != a) continue;
+                across[3 * f + k] = g;
+                across[q] = std::uint32_t(f);
+                break;
+            }
+        }
+
+    // Step 4: the groups, each a vertex, an orientation and its corners (members).
+    struct Group {
+        bool positive;
+        std::uint32_t first, count;  // in members
+    };
+    std::vector<Group> groups;
+    std::vector<std::uint32_t> members, group_of(3 * good, kNone), stack;
+    members.reserve(3 * good);
+    for (std::size_t f = 0; f < good; ++f)
+        for (int k = 0; k < 3; ++k) {
+            if (group_of[3 * f + k] != kNone) continue;
+            const std::uint32_t id = std::uint32_t(groups.size()), vertex = sv[3 * f + k];
+            const bool positive = faces[f].positive;
+            groups.push_back({positive, std::uint32_t(members.size()), 0});
+            // The walk: take a face's corner at `vertex`, then go on through the edge after
+            // that corner, then (once that side is done) through the edge before it.
+            auto take = [&](std::uint32_t g, int j) {
+                members.push_back(3 * g + j);
+                group_of[3 * g + j] = id;
+                if (across[3 * g + (j + 2) % 3] != kNone) stack.push_back(across[3 * g + (j + 2) % 3]);
+                if (across[3 * g + j] != kNone) stack.push_back(across[3 * g + j]);
+            };
+            take(std::uint32_t(f), k);
+            while (!stack.empty()) {
+                const std::uint32_t g = stack.back();
+                stack.pop_back();
+                const int j = sv[3 * g] == vertex ? 0 : sv[3 * g + 1] == vertex ? 1 : 2;
+                if (group_of[3 * g + j] != kNone) continue;
+                Face& face = faces[g];
+                // An unoriented face takes the orientation of the first group to reach it.
+                if (face.unoriented && group_of[3 * g] == kNone && group_of[3 * g + 1] == kNone &&
+                    group_of[3 * g + 2] == kNone)
+                    face.positive = positive;
+                if (options.orientation_split && face.positive != positive) continue;
+                take(g, j);
+            }
+            groups.back().count = std::uint32_t(members.size()) - groups.back().first;
+        }
+    st.groups = groups.size();
+
+    // Step 5, on threads: each group's tangent.
+    std::vector<glm::vec4> frame(groups.size());
+    parallel_for(threads, groups.size(), [&](std::size_t lo, std::size_t hi) {
+        for (std::size_t gi = lo; gi < hi; ++gi) {
+            const Group& g = groups[gi];
+            glm::vec3 sum(0.0f);
+            for (std::uint32_t i = g.first; i < g.first + g.count; ++i) {
+                const std::uint32_t f = members[i] / 3, j = members[i] % 3;
+                if (faces[f].unoriented) continue;
+                const std::uint32_t* c = idx + 3 * slot[f];
+                const glm::vec3 n = m.normals[c[j]];
+                float weight = 1.0f;
+                if (options.angle_weighting) {
+                    const glm::vec3 p = m.positions[c[j]];
+                    const glm::vec3 e1 = project(m.positions[c[(j + 2) % 3]] - p, n);
+                    const glm::vec3 e2 = project(m.positions[c[(j + 1) % 3]] - p, n);
+                    weight = std::acos(std::clamp(glm::dot(e1, e2), -1.0f, 1.0f));
+                }
+                sum += weight * project(faces[f].os, n);
+            }
+            // No direction (every face unoriented): the reference's initial frame, x, w = -1.
+            frame[gi] = not_zero(sum) ? glm::vec4(normalized(sum), g.positive ? 1.0f : -1.0f)
+                                      : glm::vec4(1.0f, 0.0f, 0.0f, -1.0f);
+        }
+    });
+
+    // Per corner, then step 6 for the degenerate faces.
+    std::vector<glm::vec4> out(3 * T);
+    std::vector<std::uint32_t> first(V, kNone);
+    for (std::size_t c = 0; c < 3 * good; ++c) {
+        out[3 * slot[c / 3] + c % 3] = frame[group_of[c]];
+        if (first[sv[c]] == kNone) first[sv[c]] = std::uint32_t(c);
+    }
+    for (std::size_t c = 3 * good; c < 3 * T; ++c) {
+        const std::uint32_t src = first[sv[c]];
+        out[3 * slot[c / 3] + c % 3] =
+            src != kNone ? frame[group_of[src]] : glm::vec4(1.0f, 0.0f, 0.0f, -1.0f);
+    }
+    if (stats) *stats = st;
+    return out;
+}
+
+void generate_mikktspace(Mesh& m, const MikkTSpaceOptions& options, MikkTSpaceStats* stats) {
+    MikkTSpaceStats st;
+    const std::vector<glm::vec4> corners = mikktspace_corner_tangents(m, options, &st);
+    const std::size_t V = m.positions.size();
+    // An unused vertex: lab 05's fallback (x made perpendicular to n, y when |n.x| > 0.9).
+    auto fallback = [](glm::vec3 n) {
+        const glm::vec3 axis = std::abs(n.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
+        const glm::vec3 x = axis - n * glm::dot(n, axis);
+        return glm::vec4(not_zero(x) ? normalized(x) : glm::vec3(1, 0, 0), 1.0f);
+    };
+    m.tangents.assign(V, glm::vec4(0.0f));
+    std::vector<char> set(V, 0);
+    std::vector<std::uint32_t> copy(V, kNone);  // the next copy of a vertex, a chain
+    for (std::size_t c = 0; c < m.indices.size(); ++c) {
+        const std::uint32_t v = m.indices[c];
+        const glm::vec4 t = corners[c];
+        if (!set[v]) {
+            m.tangents[v] = t;
+            set[v] = 1;
+            continue;
+        }
+        for (std::uint32_t u = v;; u = copy[u]) {
+            if (m.tangents[u] == t) {
+                m.indices[c] = u;
+                break;
+            }
+            if (copy[u] == kNone) {
+                const std::uint32_t added = std::uint32_t(m.positions.size());
+                m.positions.push_back(m.positions[v]);
+                m.normals.push_back(m.normals[v]);
+                m.texcoords.push_back(m.texcoords[v]);
+                m.tangents.push_back(t);
+                copy.push_back(kNone);
+                copy[u] = added;
+                m.indices[c] = added;
+                break;
+            }
+        }
+    }
+    for (std::size_t v = 0; v < V; ++v)
+        if (!set[v]) m.tangents[v] = fallback(m.normals[v]);
+    st.added_vertices = m.positions.size() - V;
+    if (stats) *stats = st;
+}
+
+}  // namespace bumplab
