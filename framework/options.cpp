@@ -114,6 +114,11 @@ RunOptions parse_run_options(const std::vector<std::string>& args) {
                 throw Error("--set '" + kv + "': expected NAME=on or NAME=off");
             o.sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
         } else if (a == "--lab-dir") o.lab_dir = value();
+        else if (a == "--method") {
+            o.tangent_method = value();
+            if (o.tangent_method != "lengyel" && o.tangent_method != "mikktspace")
+                throw Error("--method '" + o.tangent_method + "': expected lengyel or mikktspace");
+        }
         else if (a.size() > 2 && a.compare(0, 2, "--") == 0) {
             const std::string name = a.substr(2);
             o.params.emplace_back(name, value());
@@ -169,6 +174,8 @@ std::string usage_text(const std::string& program, const std::string& title,
       << "usage: " << program << " [--window | --out FILE.png] [options]\n"
       << "  --out FILE.png      render offscreen into FILE.png\n"
       << "  --export FILE.gltf  write the lab's mesh, with its tangents, as glTF (labs with a mesh)\n"
+      << "  --method M          with --export: lengyel (the default: the lab's own tangents) or\n"
+      << "                      mikktspace (glTF's default method; splits vertices where needed)\n"
       << "  --window            open a window (needs a display)\n"
       << "  --size WxH          image or window size\n"
       << "  --backend B         offscreen context: osmesa or egl (default: $BUMPLAB_BACKEND,\n"

@@ -68,6 +68,10 @@ struct RunOptions {
     std::vector<std::pair<std::string, std::string>> sets;    // --set NAME=on|off
     std::vector<std::pair<std::string, std::string>> params;  // --NAME VALUE (numeric or text)
     std::string lab_dir;  // the folder of the student's files (default: compiled in)
+    // --method lengyel|mikktspace, with --export: "mikktspace" replaces the lab's tangents by
+    // MikkTSpace's (framework/mikktspace.hpp, where the build has it); "lengyel" or "" keeps
+    // the lab's own (lab 05's Lengyel method, lab 04's and 06's analytic ones).
+    std::string tangent_method;
     bool help = false;
     bool info = false;  // print the GL renderer and exit
 };

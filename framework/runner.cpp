@@ -14,6 +14,9 @@
 #include "framework/gl.hpp"
 #include "framework/meshio.hpp"
 #include "framework/window.hpp"
+#if BUMPLAB_HAVE_MIKKTSPACE
+#include "framework/mikktspace.hpp"
+#endif
 
 namespace bumplab {
 
@@ -194,10 +197,19 @@ int run_lab(int argc, char** argv, const LabProgram& program) {
         }
         if (mode == RunOptions::Mode::export_mesh) {
             // The lab's mesh with the tree's tangents, computed without a GL context.
-            const std::optional<Mesh> mesh = scene->export_mesh(ctx);
+            std::optional<Mesh> mesh = scene->export_mesh(ctx);
             if (!mesh) {
                 std::cerr << program.name << ": this lab has no mesh to export (--export)\n";
                 return 2;
+            }
+            if (opt.tangent_method == "mikktspace") {
+#if BUMPLAB_HAVE_MIKKTSPACE
+                generate_mikktspace(*mesh);
+#else
+                std::cerr << program.name << ": --method mikktspace: this copy has no MikkTSpace "
+                          << "generator (framework/mikktspace.cpp is instructors' code)\n";
+                return 2;
+#endif
             }
             write_gltf(opt.out, *mesh);
             std::cout << opt.out << "\n";

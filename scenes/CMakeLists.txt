@@ -31,7 +31,8 @@ add_lab(05-lengyel
   PROBE probe.cpp)
 # `bumplab tangents`: lab 05's tangents on any mesh file, one executable per tree (tangents,
 # tangents_solution); and the Khronos glTF validator on what the reference exports. The
-# reference's runs framework/tangents.hpp (lab 05's method on threads) where the framework has it.
+# reference's runs framework/tangents.hpp (lab 05's method on threads) where the framework has it;
+# both run framework/mikktspace.hpp with --method mikktspace where it is.
 foreach(tree "" _solution)
   if(TARGET lab05${tree}_code)
     add_executable(tangents${tree} 05-lengyel/tangents_main.cpp)
@@ -39,6 +40,11 @@ foreach(tree "" _solution)
     if(tree STREQUAL "_solution" AND TARGET bumplab_tangents)
       target_link_libraries(tangents${tree} PRIVATE bumplab_tangents)
       target_compile_definitions(tangents${tree} PRIVATE BUMPLAB_FAST_TANGENTS=1)
+    endif()
+    # --method mikktspace, in both trees, where the framework has the generator.
+    if(TARGET bumplab_mikktspace)
+      target_link_libraries(tangents${tree} PRIVATE bumplab_mikktspace)
+      target_compile_definitions(tangents${tree} PRIVATE BUMPLAB_MIKKTSPACE=1)
     endif()
     target_compile_definitions(tangents${tree} PRIVATE BUMPLAB_PROGRAM="tangents${tree}")
   endif()
@@ -48,7 +54,7 @@ if(TARGET tangents_solution)
     COMMAND ${CMAKE_COMMAND} -DLAB=$<TARGET_FILE:lab05_solution> -DTANGENTS=$<TARGET_FILE:tangents_solution>
             -DTORUS=$<TARGET_FILE:lab04_solution> -DSPHERE=$<TARGET_FILE:lab06_solution>
             -DVALIDATOR=${CMAKE_SOURCE_DIR}/tools/gltf-validator -DASSETS=${CMAKE_SOURCE_DIR}/../shared/assets/gltf
-            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/validate_exports
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/validate_exports -DMIKKTSPACE=$<TARGET_EXISTS:bumplab_mikktspace>
             -P ${CMAKE_SOURCE_DIR}/cmake/ValidateExports.cmake)
   set_tests_properties("solutions: exported torus, vase, sphere and Khronos models pass the Khronos glTF validator"
     PROPERTIES SKIP_REGULAR_EXPRESSION "bumplab-skip:")
