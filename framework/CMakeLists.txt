@@ -75,7 +75,7 @@ endif()
 # --export --method mikktspace, where the framework has the generator.
 if(TARGET bumplab_mikktspace)
   target_link_libraries(bumplab_gl PUBLIC bumplab_mikktspace)
-  target_compile_definitions(bumplab_gl PRIVATE BUMPLAB_HAVE_MIKKTSPACE=1)
+  target_compile_definitions(bumplab_gl PUBLIC BUMPLAB_HAVE_MIKKTSPACE=1)  # lab 05's view too
 endif()
 if(EGL_FOUND)
   target_link_libraries(bumplab_gl PRIVATE PkgConfig::EGL)

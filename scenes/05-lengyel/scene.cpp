@@ -2,6 +2,9 @@
 // bump-mapped with the brick normal map, or with a glTF file's own normal map, its tangent
 // frames drawn on request. The mesh is the scene's own vase, or any .obj/.gltf/.glb given with
 // --mesh FILE; `--export FILE.gltf` writes it with the tangents of the tree under test.
+// The "mikktspace" toggle (D) colours each vertex by the angle between the lab's Lengyel
+// tangent and MikkTSpace's (framework/mikktspace.hpp; the handout's optional last section),
+// where the framework has the generator: a student kit says the view is not in its copy.
 #include "framework/scene.hpp"
 
 #include <cmath>
@@ -13,6 +16,9 @@
 #include "framework/gpu_mesh.hpp"
 #include "framework/image.hpp"
 #include "framework/meshio.hpp"
+#if BUMPLAB_HAVE_MIKKTSPACE
+#include "framework/mikktspace.hpp"
+#endif
 #include "framework/shader.hpp"
 #include "framework/texture.hpp"
 #include "lab05.hpp"
@@ -39,6 +45,22 @@ std::string mesh_file(const bumplab::SceneContext& ctx) {
     return given.empty() ? ctx.settings.text("mesh") : given;
 }
 
+// The scene's mesh (lab05::scene_mesh). With --mirror 1 the vase's texture is mirrored at its
+// front, s = 2 |2a - 1| (running backwards on the half a < 1/2), the two halves meeting in
+// shared vertices at a = 1/2 (and, both at s = 2, at the back seam): as a normal map baked for
+// a symmetric model is, and where Lengyel's per-vertex sums of the two halves cancel.
+bumplab::Mesh scene_mesh(const bumplab::SceneContext& ctx) {
+    const std::string file = mesh_file(ctx);
+    bumplab::Mesh m = lab05::scene_mesh(file);
+    if (file.empty() && ctx.settings.param("mirror") != 0.0)
+        for (std::size_t v = 0; v < m.positions.size(); ++v) {
+            const float a = 0.5f * m.texcoords[v].x;  // the vase's s is 2a
+            m.texcoords[v].x = 2.0f * std::fabs(2.0f * a - 1.0f);
+            if (a < 0.5f) m.tangents[v] = glm::vec4(-glm::vec3(m.tangents[v]), -1.0f);
+        }
+    return m;
+}
+
 // A glTF file's normal map as the lab's textures want it: glTF puts v = 0 on the image's top
 // row and the lab reads t = 1 - v, so the top row goes to t = 1, the end of the rows uploaded:
 // the rows reversed (what image_from_bottom_up does).
@@ -46,6 +68,25 @@ bumplab::Image gltf_normal_map(const std::string& image_path) {
     const bumplab::Image img = bumplab::read_png(image_path, 3);
     return bumplab::image_from_bottom_up(img.width, img.height, img.channels, img.pixels.data());
 }
+
+#if BUMPLAB_HAVE_MIKKTSPACE
+// The comparison view's mesh: the lab's, its texture coordinates replaced by, per vertex, the
+// largest angle in degrees between its Lengyel tangent and the MikkTSpace tangent of any of its
+// corners (s) and 1 where a corner's w differs (t); bump.frag maps them to colours.
+bumplab::Mesh angle_mesh(const bumplab::Mesh& lab) {
+    const std::vector<glm::vec4> mikk = bumplab::mikktspace_corner_tangents(lab);
+    bumplab::Mesh m = lab;
+    m.texcoords.assign(m.positions.size(), glm::vec2(0.0f));
+    for (std::size_t c = 0; c < m.indices.size(); ++c) {
+        const std::uint32_t v = m.indices[c];
+        const glm::vec3 a(lab.tangents[v]), b(mikk[c]);
+        const float deg = glm::degrees(std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b)));
+        m.texcoords[v].x = std::max(m.texcoords[v].x, std::isfinite(deg) ? deg : 180.0f);
+        if (lab.tangents[v].w != mikk[c].w) m.texcoords[v].y = 1.0f;
+    }
+    return m;
+}
+#endif
 
 class LengyelScene final : public bumplab::Scene {
   public:
@@ -67,7 +108,15 @@ class LengyelScene final : public bumplab::Scene {
              "the mesh's own tangents (the vase's exact ones, a glTF file's TANGENT)", false},
             {"file_normal_map", 'M',
              "a glTF file's own normal map (its material's normalTexture) instead of the bricks", true},
+            {"mikktspace", 'D',
+             "the angle between the lab's tangents and MikkTSpace's, per vertex: black up to "
+             "0.01 deg, green 0.1, yellow 1, red 10 and more; white where w differs",
+             false},
         };
+        d.settings.params = {{"mirror",
+                              "1: the vase's texture mirrored at its front through shared "
+                              "vertices (a seam for the MikkTSpace view, D)",
+                              0, 0, 1, true}};
         d.settings.texts = {
             {"mesh", "a mesh file to load (.obj, .gltf, .glb; default: the vase)", ""}};
         return d;
@@ -75,13 +124,13 @@ class LengyelScene final : public bumplab::Scene {
 
     // The mesh with the tree's tangents, no GL needed: for --export and for init.
     std::optional<bumplab::Mesh> export_mesh(const bumplab::SceneContext& ctx) override {
-        bumplab::Mesh m = lab05::scene_mesh(mesh_file(ctx));
+        bumplab::Mesh m = scene_mesh(ctx);
         lab05::compute_tangents(m);
         return m;
     }
 
     void init(const bumplab::SceneContext& ctx) override {
-        bumplab::Mesh own = lab05::scene_mesh(mesh_file(ctx));
+        bumplab::Mesh own = scene_mesh(ctx);
         bumplab::Mesh lab = own;
         lab05::compute_tangents(lab);
         if (own.tangents.empty()) {
@@ -102,6 +151,13 @@ class LengyelScene final : public bumplab::Scene {
         const std::string file = mesh_file(ctx);
         const std::string image = file.empty() ? "" : bumplab::normal_texture_file(file);
         if (!image.empty()) file_normal_map_.emplace(bumplab::Texture::from_image(gltf_normal_map(image)));
+#if BUMPLAB_HAVE_MIKKTSPACE
+        angle_mesh_.emplace(angle_mesh(lab));
+#else
+        if (ctx.settings.on("mikktspace"))
+            std::cerr << "lab05: the MikkTSpace view is not in this copy (framework/mikktspace.cpp is "
+                         "instructors' code); showing the lab's tangents\n";
+#endif
     }
 
     void draw(const bumplab::Frame& f) override {
@@ -120,14 +176,16 @@ class LengyelScene final : public bumplab::Scene {
         shader_->set("u_specular_color", lab05::kSpecular);
         shader_->set("u_normal_map", 0);
         (file_normal_map_ && f.settings.on("file_normal_map") ? file_normal_map_ : normal_map_)->bind(0);
-        (own ? own_mesh_ : lab_mesh_)->draw();
+        const bool angles = angle_mesh_ && f.settings.on("mikktspace");
+        shader_->set("u_show_angle", int(angles));
+        (angles ? angle_mesh_ : own ? own_mesh_ : lab_mesh_)->draw();
         if (f.settings.on("frames")) (own ? own_frames_ : lab_frames_)->draw(mvp);
     }
 
   private:
     glm::mat4 model_{1.0f};
     std::optional<bumplab::Shader> shader_;
-    std::optional<bumplab::GpuMesh> lab_mesh_, own_mesh_;
+    std::optional<bumplab::GpuMesh> lab_mesh_, own_mesh_, angle_mesh_;
     std::optional<common::FrameLines> lab_frames_, own_frames_;
     std::optional<bumplab::Texture> normal_map_, file_normal_map_;
 };
