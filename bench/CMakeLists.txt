@@ -22,3 +22,12 @@ if(TARGET bumplab_tangents)
   endif()
   add_dependencies(bumplab_bench tangents_bench)
 endif()
+
+# MikkTSpace against our Lengyel generator and the WebAssembly peer (bench/mikktspace.py).
+if(TARGET bumplab_mikktspace AND TARGET bumplab_tangents)
+  add_executable(mikktspace_bench mikktspace_bench.cpp)
+  target_include_directories(mikktspace_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(mikktspace_bench PRIVATE bumplab_mikktspace bumplab_tangents)
+  target_compile_options(mikktspace_bench PRIVATE -Wall -Wextra)
+  add_dependencies(bumplab_bench mikktspace_bench)
+endif()
