@@ -157,8 +157,10 @@ std::vector<glm::vec4> mikktspace_corner_tangents(const Mesh& m, const MikkTSpac
     st.degenerate_triangles = T - good;
     // Welded vertex of each slot's corners.
     std::vector<std::uint32_t> sv(3 * T);
-    for (std::size_t f = 0; f < T; ++f)
-        for (int k = 0; k < 3; ++k) sv[3 * f + k] = rep[idx[3 * slot[f] + k]];
+    parallel_for(threads, T, [&](std::size_t lo, std::size_t hi) {
+        for (std::size_t f = lo; f < hi; ++f)
+            for (int k = 0; k < 3; ++k) sv[3 * f + k] = rep[idx[3 * slot[f] + k]];
+    });
 
     // Step 3, on threads.
     std::vector<Face> faces(good);
@@ -263,17 +265,22 @@ std::vector<glm::vec4> mikktspace_corner_tangents(const Mesh& m, const MikkTSpac
         }
     });
 
-    // Per corner, then step 6 for the degenerate faces.
+    // Per corner (on threads: most of the time here is the output's first touch), then step 6
+    // for the degenerate faces.
     std::vector<glm::vec4> out(3 * T);
-    std::vector<std::uint32_t> first(V, kNone);
-    for (std::size_t c = 0; c < 3 * good; ++c) {
-        out[3 * slot[c / 3] + c % 3] = frame[group_of[c]];
-        if (first[sv[c]] == kNone) first[sv[c]] = std::uint32_t(c);
-    }
-    for (std::size_t c = 3 * good; c < 3 * T; ++c) {
-        const std::uint32_t src = first[sv[c]];
-        out[3 * slot[c / 3] + c % 3] =
-            src != kNone ? frame[group_of[src]] : glm::vec4(1.0f, 0.0f, 0.0f, -1.0f);
+    parallel_for(threads, good, [&](std::size_t lo, std::size_t hi) {
+        for (std::size_t f = lo; f < hi; ++f)
+            for (int k = 0; k < 3; ++k) out[3 * slot[f] + k] = frame[group_of[3 * f + k]];
+    });
+    if (good < T) {
+        std::vector<std::uint32_t> first(V, kNone);
+        for (std::size_t c = 0; c < 3 * good; ++c)
+            if (first[sv[c]] == kNone) first[sv[c]] = std::uint32_t(c);
+        for (std::size_t c = 3 * good; c < 3 * T; ++c) {
+            const std::uint32_t src = first[sv[c]];
+            out[3 * slot[c / 3] + c % 3] =
+                src != kNone ? frame[group_of[src]] : glm::vec4(1.0f, 0.0f, 0.0f, -1.0f);
+        }
     }
     if (stats) *stats = st;
     return out;
