@@ -384,3 +384,29 @@ TEST_CASE("mikktspace refuses a mesh without normals or texture coordinates, or 
     bad.indices[2] = 99;
     CHECK_THROWS_AS(bumplab::generate_mikktspace(bad), bumplab::Error);
 }
+
+TEST_CASE("mikktspace's glTF output (what tangents --method mikktspace writes: split vertices, written, read back) matches the reference per corner") {
+    if (const std::string why = peer_missing(); !why.empty()) {
+        std::cout << "bumplab-skip: " << why << "\n";
+        return;
+    }
+    auto list = meshes();
+    const auto theirs = peer_tangents(list);
+    const fs::path dir = fs::path(BUMPLAB_TEST_TMP) / "mikktspace_peer";
+    for (std::size_t k = 0; k < list.size(); ++k) {
+        const std::string& name = list[k].first;
+        CAPTURE(name);
+        bumplab::Mesh m = list[k].second;
+        bumplab::generate_mikktspace(m);
+        const std::string path = (dir / ("written" + std::to_string(k) + ".gltf")).string();
+        bumplab::write_gltf(path, m);
+        const bumplab::Mesh back = bumplab::read_mesh(path);
+        // The triangles keep their order and corners; only indices into split vertices change.
+        REQUIRE(back.indices.size() == list[k].second.indices.size());
+        std::vector<glm::vec4> ours;
+        for (std::uint32_t i : back.indices) ours.push_back(back.tangents[i]);
+        const Agreement a = compare(ours, theirs[k]);
+        INFO(describe(name, a));
+        CHECK(within(a));
+    }
+}
