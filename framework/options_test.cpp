@@ -72,3 +72,14 @@ TEST_CASE("text parameters take any value with --NAME VALUE and show in the usag
     CHECK_THROWS_AS(s.text("texture"), bumplab::Error);
     CHECK(bumplab::usage_text("lab05", "Lab 05", s).find("--mesh S") != std::string::npos);
 }
+
+TEST_CASE("--method picks the export's tangents: lengyel or mikktspace, nothing else") {
+    CHECK(bumplab::parse_run_options({"--export", "a.gltf"}).tangent_method.empty());
+    const bumplab::RunOptions o = bumplab::parse_run_options({"--export", "a.gltf", "--method", "mikktspace"});
+    CHECK(o.mode == bumplab::RunOptions::Mode::export_mesh);
+    CHECK(o.tangent_method == "mikktspace");
+    CHECK(bumplab::parse_run_options({"--method", "lengyel"}).tangent_method == "lengyel");
+    CHECK(o.params.empty());  // not taken for a scene parameter
+    CHECK_THROWS_AS(bumplab::parse_run_options({"--method", "mikk"}), bumplab::Error);
+    CHECK_THROWS_AS(bumplab::parse_run_options({"--method"}), bumplab::Error);
+}
