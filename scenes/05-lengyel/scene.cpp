@@ -151,13 +151,7 @@ class LengyelScene final : public bumplab::Scene {
         const std::string file = mesh_file(ctx);
         const std::string image = file.empty() ? "" : bumplab::normal_texture_file(file);
         if (!image.empty()) file_normal_map_.emplace(bumplab::Texture::from_image(gltf_normal_map(image)));
-#if BUMPLAB_HAVE_MIKKTSPACE
-        angle_mesh_.emplace(angle_mesh(lab));
-#else
-        if (ctx.settings.on("mikktspace"))
-            std::cerr << "lab05: the MikkTSpace view is not in this copy (framework/mikktspace.cpp is "
-                         "instructors' code); showing the lab's tangents\n";
-#endif
+        lab_cpu_ = std::move(lab);  // for the MikkTSpace view, made when first shown
     }
 
     void draw(const bumplab::Frame& f) override {
@@ -176,6 +170,15 @@ class LengyelScene final : public bumplab::Scene {
         shader_->set("u_specular_color", lab05::kSpecular);
         shader_->set("u_normal_map", 0);
         (file_normal_map_ && f.settings.on("file_normal_map") ? file_normal_map_ : normal_map_)->bind(0);
+        if (f.settings.on("mikktspace") && !angle_mesh_ && !angle_tried_) {
+            angle_tried_ = true;
+#if BUMPLAB_HAVE_MIKKTSPACE
+            angle_mesh_.emplace(angle_mesh(lab_cpu_));
+#else
+            std::cerr << "lab05: the MikkTSpace view is not in this copy (framework/mikktspace.cpp "
+                         "is instructors' code); showing the lab's tangents\n";
+#endif
+        }
         const bool angles = angle_mesh_ && f.settings.on("mikktspace");
         shader_->set("u_show_angle", int(angles));
         (angles ? angle_mesh_ : own ? own_mesh_ : lab_mesh_)->draw();
@@ -185,6 +188,8 @@ class LengyelScene final : public bumplab::Scene {
   private:
     glm::mat4 model_{1.0f};
     std::optional<bumplab::Shader> shader_;
+    bumplab::Mesh lab_cpu_;  // the lab's mesh and tangents
+    bool angle_tried_ = false;
     std::optional<bumplab::GpuMesh> lab_mesh_, own_mesh_, angle_mesh_;
     std::optional<common::FrameLines> lab_frames_, own_frames_;
     std::optional<bumplab::Texture> normal_map_, file_normal_map_;
