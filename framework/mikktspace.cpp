@@ -4,6 +4,7 @@
 #include "framework/mikktspace.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
@@ -199,87 +200,104 @@ std::vector<glm::vec4> mikktspace_corner_tangents(const Mesh& m, const MikkTSpac
             }
         }
 
-    // Step 4: the groups, each a vertex, an orientation and its corners (members).
-    struct Group {
-        bool positive;
-        std::uint32_t first, count;  // in members
+    // Step 4: a group, walked from corner k of face f: its corners (3g + j) in `members`.
+    // The walk takes a face's corner at the start corner's vertex, then goes on through the
+    // edge after that corner and, once that side is done, through the edge before it, keeping
+    // to faces of the group's orientation. Returns the group's orientation.
+    std::vector<std::uint32_t> group_of(3 * good, kNone);  // a group's first corner
+    auto walk = [&](std::uint32_t f, int k, std::vector<std::uint32_t>& members,
+                    std::vector<std::uint32_t>& stack) {
+        const std::uint32_t id = 3 * f + k, vertex = sv[id];
+        const bool positive = faces[f].positive;
+        members.clear();
+        auto take = [&](std::uint32_t g, int j) {
+            members.push_back(3 * g + j);
+            group_of[3 * g + j] = id;
+            if (across[3 * g + (j + 2) % 3] != kNone) stack.push_back(across[3 * g + (j + 2) % 3]);
+            if (across[3 * g + j] != kNone) stack.push_back(across[3 * g + j]);
+        };
+        take(f, k);
+        while (!stack.empty()) {
+            const std::uint32_t g = stack.back();
+            stack.pop_back();
+            const int j = sv[3 * g] == vertex ? 0 : sv[3 * g + 1] == vertex ? 1 : 2;
+            if (group_of[3 * g + j] != kNone) continue;
+            Face& face = faces[g];
+            // An unoriented face takes the orientation of the first group to reach it.
+            if (face.unoriented && group_of[3 * g] == kNone && group_of[3 * g + 1] == kNone &&
+                group_of[3 * g + 2] == kNone)
+                face.positive = positive;
+            if (options.orientation_split && face.positive != positive) continue;
+            take(g, j);
+        }
+        return positive;
     };
-    std::vector<Group> groups;
-    std::vector<std::uint32_t> members, group_of(3 * good, kNone), stack;
-    members.reserve(3 * good);
-    for (std::size_t f = 0; f < good; ++f)
-        for (int k = 0; k < 3; ++k) {
-            if (group_of[3 * f + k] != kNone) continue;
-            const std::uint32_t id = std::uint32_t(groups.size()), vertex = sv[3 * f + k];
-            const bool positive = faces[f].positive;
-            groups.push_back({positive, std::uint32_t(members.size()), 0});
-            // The walk: take a face's corner at `vertex`, then go on through the edge after
-            // that corner, then (once that side is done) through the edge before it.
-            auto take = [&](std::uint32_t g, int j) {
-                members.push_back(3 * g + j);
-                group_of[3 * g + j] = id;
-                if (across[3 * g + (j + 2) % 3] != kNone) stack.push_back(across[3 * g + (j + 2) % 3]);
-                if (across[3 * g + j] != kNone) stack.push_back(across[3 * g + j]);
-            };
-            take(std::uint32_t(f), k);
-            while (!stack.empty()) {
-                const std::uint32_t g = stack.back();
-                stack.pop_back();
-                const int j = sv[3 * g] == vertex ? 0 : sv[3 * g + 1] == vertex ? 1 : 2;
-                if (group_of[3 * g + j] != kNone) continue;
-                Face& face = faces[g];
-                // An unoriented face takes the orientation of the first group to reach it.
-                if (face.unoriented && group_of[3 * g] == kNone && group_of[3 * g + 1] == kNone &&
-                    group_of[3 * g + 2] == kNone)
-                    face.positive = positive;
-                if (options.orientation_split && face.positive != positive) continue;
-                take(g, j);
+    // Step 5: a group's tangent.
+    auto frame_of = [&](const std::vector<std::uint32_t>& members, bool positive) {
+        glm::vec3 sum(0.0f);
+        for (const std::uint32_t member : members) {
+            const std::uint32_t f = member / 3, j = member % 3;
+            if (faces[f].unoriented) continue;
+            const std::uint32_t* c = idx + 3 * slot[f];
+            const glm::vec3 n = m.normals[c[j]];
+            float weight = 1.0f;
+            if (options.angle_weighting) {
+                const glm::vec3 p = m.positions[c[j]];
+                const glm::vec3 e1 = project(m.positions[c[(j + 2) % 3]] - p, n);
+                const glm::vec3 e2 = project(m.positions[c[(j + 1) % 3]] - p, n);
+                weight = std::acos(std::clamp(glm::dot(e1, e2), -1.0f, 1.0f));
             }
-            groups.back().count = std::uint32_t(members.size()) - groups.back().first;
+            sum += weight * project(faces[f].os, n);
         }
-    st.groups = groups.size();
-
-    // Step 5, on threads: each group's tangent.
-    std::vector<glm::vec4> frame(groups.size());
-    parallel_for(threads, groups.size(), [&](std::size_t lo, std::size_t hi) {
-        for (std::size_t gi = lo; gi < hi; ++gi) {
-            const Group& g = groups[gi];
-            glm::vec3 sum(0.0f);
-            for (std::uint32_t i = g.first; i < g.first + g.count; ++i) {
-                const std::uint32_t f = members[i] / 3, j = members[i] % 3;
-                if (faces[f].unoriented) continue;
-                const std::uint32_t* c = idx + 3 * slot[f];
-                const glm::vec3 n = m.normals[c[j]];
-                float weight = 1.0f;
-                if (options.angle_weighting) {
-                    const glm::vec3 p = m.positions[c[j]];
-                    const glm::vec3 e1 = project(m.positions[c[(j + 2) % 3]] - p, n);
-                    const glm::vec3 e2 = project(m.positions[c[(j + 1) % 3]] - p, n);
-                    weight = std::acos(std::clamp(glm::dot(e1, e2), -1.0f, 1.0f));
-                }
-                sum += weight * project(faces[f].os, n);
-            }
-            // No direction (every face unoriented): the reference's initial frame, x, w = -1.
-            frame[gi] = not_zero(sum) ? glm::vec4(normalized(sum), g.positive ? 1.0f : -1.0f)
-                                      : glm::vec4(1.0f, 0.0f, 0.0f, -1.0f);
-        }
-    });
-
-    // Per corner (on threads: most of the time here is the output's first touch), then step 6
-    // for the degenerate faces.
+        // No direction (every face unoriented): the reference's initial frame, x, w = -1.
+        return not_zero(sum) ? glm::vec4(normalized(sum), positive ? 1.0f : -1.0f)
+                             : glm::vec4(1.0f, 0.0f, 0.0f, -1.0f);
+    };
     std::vector<glm::vec4> out(3 * T);
-    parallel_for(threads, good, [&](std::size_t lo, std::size_t hi) {
-        for (std::size_t f = lo; f < hi; ++f)
-            for (int k = 0; k < 3; ++k) out[3 * slot[f] + k] = frame[group_of[3 * f + k]];
-    });
+    auto emit = [&](const std::vector<std::uint32_t>& members, glm::vec4 frame) {
+        for (const std::uint32_t member : members) out[3 * slot[member / 3] + member % 3] = frame;
+    };
+    if (threads > 1 && st.unoriented_triangles == 0) {
+        // Without unoriented faces no group's walk depends on another's, so the vertices are
+        // cut into ranges, one per thread, each walking its vertices' corners in slot order:
+        // the groups the sequential loop below would make, in the same order at each vertex.
+        std::atomic<std::size_t> groups{0};
+        parallel_for(threads, V, [&](std::size_t lo, std::size_t hi) {
+            std::vector<std::uint32_t> members, stack;
+            std::size_t made = 0;
+            for (std::size_t v = lo; v < hi; ++v)
+                for (std::uint32_t i = start[v]; i < start[v + 1]; ++i) {
+                    const std::uint32_t q = around[i];
+                    if (group_of[q] != kNone) continue;
+                    const bool positive = walk(q / 3, int(q % 3), members, stack);
+                    emit(members, frame_of(members, positive));
+                    ++made;
+                }
+            groups += made;
+        });
+        st.groups = groups;
+    } else {
+        // In slot order, corner by corner: an unoriented face's orientation is that of the
+        // first group to reach it, which makes the order part of the method.
+        std::vector<std::uint32_t> members, stack;
+        for (std::size_t f = 0; f < good; ++f)
+            for (int k = 0; k < 3; ++k) {
+                if (group_of[3 * f + k] != kNone) continue;
+                const bool positive = walk(std::uint32_t(f), k, members, stack);
+                emit(members, frame_of(members, positive));
+                ++st.groups;
+            }
+    }
+
+    // Step 6: a degenerate face's corner copies the first good corner at its vertex.
     if (good < T) {
         std::vector<std::uint32_t> first(V, kNone);
         for (std::size_t c = 0; c < 3 * good; ++c)
             if (first[sv[c]] == kNone) first[sv[c]] = std::uint32_t(c);
         for (std::size_t c = 3 * good; c < 3 * T; ++c) {
             const std::uint32_t src = first[sv[c]];
-            out[3 * slot[c / 3] + c % 3] =
-                src != kNone ? frame[group_of[src]] : glm::vec4(1.0f, 0.0f, 0.0f, -1.0f);
+            out[3 * slot[c / 3] + c % 3] = src != kNone ? out[3 * slot[src / 3] + src % 3]
+                                                        : glm::vec4(1.0f, 0.0f, 0.0f, -1.0f);
         }
     }
     if (stats) *stats = st;

@@ -43,10 +43,11 @@
 // corners' indices at it; other vertices keep their index. A vertex no triangle uses gets
 // lab 05's fallback (x made perpendicular to N, or y when |N.x| > 0.9, w = +1).
 //
-// Threads: the per-face directions and the per-group sums, where nearly all of the arithmetic
-// is, run on `threads` threads; the weld, the edge pairing and the walk are sequential
-// (the walk is order-dependent by definition: step 3's unoriented faces). The result does not
-// depend on the thread count.
+// Threads: the per-face directions, and the walk with its sums (most of the arithmetic) run
+// on `threads` threads, the latter by ranges of vertices when the mesh has no unoriented face
+// (then no group depends on another; with one, the walk is sequential, in triangle order, as
+// the method's order dependence needs). The weld and the edge pairing are sequential. The
+// result does not depend on the thread count (to the bit; mikktspace_test.cpp checks it).
 #pragma once
 #include <cstddef>
 #include <vector>
