@@ -25,6 +25,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "framework/error.hpp"
 #include "framework/meshio.hpp"
 
@@ -135,11 +137,17 @@ std::vector<std::pair<std::string, bumplab::Mesh>> meshes() {
     return out;
 }
 
+// This process's scratch folder: ctest -j runs the test cases as processes side by side.
+fs::path scratch() {
+    const fs::path dir = fs::path(BUMPLAB_TEST_TMP) / "mikktspace_peer" / std::to_string(::getpid());
+    fs::create_directories(dir);
+    return dir;
+}
+
 // The peer's tangents for each mesh's corners, one node run for all of them.
 std::vector<std::vector<glm::vec4>> peer_tangents(
     const std::vector<std::pair<std::string, bumplab::Mesh>>& list) {
-    const fs::path dir = fs::path(BUMPLAB_TEST_TMP) / "mikktspace_peer";
-    fs::create_directories(dir);
+    const fs::path dir = scratch();
     std::string cmd = "'" + kNode + "' '" + kPeer + "/peer.js'";
     for (std::size_t k = 0; k < list.size(); ++k) {
         const bumplab::Mesh& m = list[k].second;
@@ -164,6 +172,12 @@ std::vector<std::vector<glm::vec4>> peer_tangents(
         REQUIRE(f.gcount() == std::streamsize(t.size() * sizeof(glm::vec4)));
         out.push_back(std::move(t));
     }
+    for (std::size_t k = 0; k < list.size(); ++k) {
+        fs::remove(dir / ("in" + std::to_string(k) + ".bin"));
+        fs::remove(dir / ("out" + std::to_string(k) + ".bin"));
+    }
+    std::error_code ec;
+    fs::remove(dir, ec);  // when empty
     return out;
 }
 
@@ -392,7 +406,7 @@ TEST_CASE("mikktspace's glTF output (what tangents --method mikktspace writes: s
     }
     auto list = meshes();
     const auto theirs = peer_tangents(list);
-    const fs::path dir = fs::path(BUMPLAB_TEST_TMP) / "mikktspace_peer";
+    const fs::path dir = scratch();
     for (std::size_t k = 0; k < list.size(); ++k) {
         const std::string& name = list[k].first;
         CAPTURE(name);
@@ -408,5 +422,8 @@ TEST_CASE("mikktspace's glTF output (what tangents --method mikktspace writes: s
         const Agreement a = compare(ours, theirs[k]);
         INFO(describe(name, a));
         CHECK(within(a));
+        fs::remove(path);
     }
+    std::error_code ec;
+    fs::remove(dir, ec);
 }
