@@ -84,6 +84,8 @@ foreach(entry ${corpus})
   get_filename_component(name ${entry} DIRECTORY)
   add_test(NAME "grader corpus: ${name}"
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_corpus.py --build ${CMAKE_BINARY_DIR} ${name})
+  # 77: an entry that tests the jail where the jail cannot run (run_corpus.py, "needs_jail").
+  set_tests_properties("grader corpus: ${name}" PROPERTIES SKIP_RETURN_CODE 77)
 endforeach()
 
 add_test(NAME "grader report.html loads in headless chromium"

@@ -34,6 +34,9 @@ Hostile submissions (names starting h-) add:
                        the submission is packed into an archive with that trick added and given
                        to the grader as a file (grader/unpack.py must refuse it)
   "grader_exit": 1     the grader's exit status (default 0); results.json must be valid anyway
+  "needs_jail": "why"  what only bubblewrap's jail prevents: where the grader says it graded
+                       without the jail (a chroot, which cannot make namespaces; BUMPLAB_SANDBOX=
+                       rlimits), the entry is skipped (exit 77, "bumplab-skip: ...") with the reason
 
 Any entry may add:
 
@@ -176,6 +179,9 @@ class Listener:
 GRADER_WRITES = ("results.json", "report.html", "images", "timings.json")
 
 
+SKIP = 77  # ctest's SKIP_RETURN_CODE for the corpus (grader/CMakeLists.txt)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--build", required=True)
@@ -227,7 +233,11 @@ def main():
             if listener:
                 listener.close()
         print(run.stdout)
-        if run.returncode != expect.get("grader_exit", 0):
+        no_jail = [l for l in run.stderr.splitlines() if "without a filesystem or network sandbox" in l]
+        if expect.get("needs_jail") and no_jail:
+            print(f"bumplab-skip: {args.name} tests the bubblewrap jail ({expect['needs_jail']}), and the "
+                  f"grader ran without it here: {no_jail[0]}")
+            sys.exit(SKIP)
             print(run.stderr)
             sys.exit(f"the grader exited with {run.returncode}, expected {expect.get('grader_exit', 0)}")
         with open(os.path.join(out, "results.json")) as f:
