@@ -97,7 +97,9 @@ target_link_libraries(meshio_test PRIVATE bumplab_meshio bumplab_test_main TinyG
   nlohmann_json::nlohmann_json)
 target_compile_definitions(meshio_test PRIVATE
   BUMPLAB_GLTF_ASSETS="${CMAKE_SOURCE_DIR}/../shared/assets/gltf")
-doctest_discover_tests(meshio_test TEST_PREFIX "meshio: ")
+# A reader that blocks (a FIFO opened by a library's own file callbacks) fails in two minutes,
+# not at ctest's default of 25 (each case takes well under a second).
+doctest_discover_tests(meshio_test TEST_PREFIX "meshio: " PROPERTIES TIMEOUT 120)
 
 # Tests that need a GL context carry the label "gl" (ctest -L gl: what tools/distro-check runs
 # on each release); one that needs a backend this machine lacks prints "bumplab-skip: REASON"

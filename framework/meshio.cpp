@@ -19,6 +19,7 @@
 #include <sstream>
 #include <sys/stat.h>
 #include <tuple>
+#include <type_traits>
 
 #include "framework/error.hpp"
 #include "framework/image.hpp"
@@ -447,6 +448,50 @@ bool gltf_write_file(std::string* err, const std::string& path, const std::vecto
     return false;
 }
 
+// tinygltf 2.8 and later (Debian 13: 2.9.5, forky: 2.9.7) ask for a file's size first, and
+// their SetFsCallbacks refuses a set with that callback missing, keeping the defaults, which
+// open anything (a FIFO as a buffer hung the reader there). 2.7 (Debian 12) has no such member.
+bool gltf_file_size(std::size_t* size, std::string* err, const std::string& path, void*) {
+    const std::string why = check_input_file(path);
+    if (!why.empty()) {
+        if (err) *err += why;
+        return false;
+    }
+    std::error_code ec;
+    *size = std::size_t(std::filesystem::file_size(path, ec));
+    return !ec;
+}
+
+template <class Fs>
+auto set_file_size_callback(Fs& fs, int) -> decltype(fs.GetFileSizeInBytes = gltf_file_size, void()) {
+    fs.GetFileSizeInBytes = gltf_file_size;
+}
+template <class Fs>
+void set_file_size_callback(Fs&, long) {}  // tinygltf before 2.8
+
+// Installs the checked file callbacks above on `loader`; throws Error if the library refuses
+// them (then it would read files with its own unchecked ones). A template, so that only the
+// branch for this tinygltf's SetFsCallbacks (void before 2.8, bool after) is compiled.
+template <class Loader>
+void set_checked_file_callbacks(Loader& loader) {
+    tinygltf::FsCallbacks fs{};
+    fs.FileExists = gltf_file_exists;
+    fs.ExpandFilePath = gltf_expand_path;
+    fs.ReadWholeFile = gltf_read_file;
+    fs.WriteWholeFile = gltf_write_file;
+    set_file_size_callback(fs, 0);
+    fs.user_data = nullptr;
+    if constexpr (std::is_same_v<decltype(loader.SetFsCallbacks(fs)), bool>) {
+        std::string err;
+        if (!loader.SetFsCallbacks(fs, &err))
+            throw Error("tinygltf refused bumplab's file callbacks: " + err,
+                        "this tinygltf is newer than bumplab knows; report it");
+    } else {
+        loader.SetFsCallbacks(fs);
+    }
+}
+
+
 // How deeply the JSON of a .gltf (or of a .glb's JSON chunk) nests arrays and objects,
 // counted outside strings, stopping at `limit` + 1. tinygltf (and the JSON parser under it)
 // recurse once per level: a 600 KB file of 300000 nested brackets in "extras" overflowed the
@@ -494,7 +539,7 @@ static tinygltf::Model load_gltf_model(const std::string& path) {
     require_input_file(path);
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(skip_image, nullptr);
-    loader.SetFsCallbacks({gltf_file_exists, gltf_expand_path, gltf_read_file, gltf_write_file, nullptr});
+    set_checked_file_callbacks(loader);
     tinygltf::Model model;
     std::string err, warn;
     const bool binary = lower_extension(path) == ".glb";
