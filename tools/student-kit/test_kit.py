@@ -36,7 +36,7 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import leaks  # noqa: E402
-from make_kit import self_checkable, slug  # noqa: E402
+from make_kit import EXCLUDED, self_checkable, slug  # noqa: E402
 
 START = time.monotonic()
 
@@ -91,6 +91,14 @@ def check_contents(root, kit):
     for d in ("solutions", "grader/tests", ".ci", "tools", ".git"):
         if os.path.exists(os.path.join(kit, d)):
             problems.append("the kit has %s/" % d)
+    # Every path make_kit leaves out (the fast Lengyel and the MikkTSpace generators among them:
+    # instructors' code that leaks.py's scan of solutions/ would not see).
+    for rel in EXCLUDED:
+        if os.path.exists(os.path.join(kit, rel)):
+            problems.append("the kit has %s, which make_kit.py leaves out (%s)" % (rel, EXCLUDED[rel]))
+    for name in ("mikktspace.cpp", "tangents.cpp"):
+        if os.path.exists(os.path.join(kit, "framework", name)):
+            problems.append("the kit has framework/%s" % name)
     # No file of solutions/ or of the corpus, whole (short shaders included).
     secret = {}
     for tree in ("solutions", "grader/tests"):
