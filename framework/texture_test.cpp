@@ -93,10 +93,12 @@ static std::vector<std::vector<std::uint8_t>> levels_of(int channels) {
 
 // The CPU's mipmaps reproduce the box filter of llvmpipe's glGenerateMipmap as it was in Mesa
 // 22.3 and 25.0 byte for byte (measured: Debian 12's 22.3.6, Debian 13's 25.0.7). Mesa 26.1
-// (Debian forky) rounds its averages otherwise: there its level l differs from ours by at most
-// l levels (each halving adds at most one of rounding between two box filters; measured: at
-// most 3 at level 5 of 64 x 32), which is what the check allows on a Mesa that is not known to
-// match. The renders use the CPU's mipmaps on every Mesa, so they do not change with it.
+// (Debian forky) rounds its averages otherwise. The bound where a Mesa is not known to match:
+// each of our halvings rounds up by at most one level, so our level l lies between the exact
+// mean of its 2^l x 2^l block and l above it; a driver that rounds that mean to nearest or
+// down is within one of it; so the two differ by at most l + 1 (measured on Mesa 26.1.6:
+// 2 at level 1, 3 at level 2 and at most 3 at any level of the five sizes below). The renders
+// use the CPU's mipmaps on every Mesa, so they do not change with the driver's.
 static bool mipmaps_known_identical(const std::string& mesa) {
     int major = 0, minor = 0;
     if (std::sscanf(mesa.c_str(), "%d.%d", &major, &minor) != 2) return false;
@@ -107,7 +109,7 @@ TEST_CASE("2D mipmaps made on the CPU: llvmpipe's glGenerateMipmap's bytes on Me
     auto ctx = bumplab::create_offscreen_context();
     const bumplab::RendererInfo info = ctx->info();
     const bool exact = info.renderer.rfind("llvmpipe", 0) == 0 && mipmaps_known_identical(info.mesa());
-    MESSAGE(info.summary() << std::string(exact ? ": every level must be identical" : ": level l within l of the driver's"));
+    MESSAGE(info.summary() << std::string(exact ? ": every level must be identical" : ": level l within l + 1 of the driver's"));
     unsigned seed = 12345;
     for (const auto& [w, h, c] : std::vector<std::array<int, 3>>{{64, 32, 3}, {16, 16, 4}, {8, 1, 1}, {1, 4, 3}, {128, 128, 3}}) {
         INFO(w << " x " << h << ", " << c << " channels");
@@ -138,7 +140,7 @@ TEST_CASE("2D mipmaps made on the CPU: llvmpipe's glGenerateMipmap's bytes on Me
             int largest = 0;
             for (std::size_t i = 0; i < gl[l].size(); ++i) largest = std::max(largest, std::abs(int(ours[l][i]) - int(gl[l][i])));
             CAPTURE(largest);
-            CHECK(largest <= int(l));
+            CHECK(largest <= int(l) + 1);
         }
     }
 }

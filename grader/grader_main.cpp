@@ -248,6 +248,22 @@ fs::path find_labs_root(const fs::path& submission) {
     return submission;
 }
 
+// The headers a lab's compile may include: every .hpp and .h under framework/ and scenes/
+// (the lab headers and what they include), as files; nothing else of those folders.
+std::vector<std::string> compile_headers(const Config& cfg) {
+    std::vector<std::string> out;
+    for (const char* dir : {"framework", "scenes"}) {
+        std::error_code ec;
+        for (auto it = fs::recursive_directory_iterator(fs::path(cfg.source_dir) / dir, ec);
+             !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+            const std::string ext = it->path().extension().string();
+            if ((ext == ".hpp" || ext == ".h") && it->is_regular_file(ec)) out.push_back(it->path().string());
+        }
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
 Stage stage_and_compile(const Config& cfg, const std::vector<LabInfo>& labs, const fs::path& submission,
                         const fs::path& work, int jobs) {
     Stage st;
@@ -325,10 +341,14 @@ Stage stage_and_compile(const Config& cfg, const std::vector<LabInfo>& labs, con
         fs::create_directories(build_dir);
         cmd.push_back((build_dir / library).string());
         // The sandbox (grader/process.hpp): the compiler sees the staged labs, the framework's
-        // and scenes' headers and the core library; not solutions/, the rubrics or the output.
+        // and scenes' headers, each bound on its own, and the core library; not solutions/, the
+        // rubrics or the output, and no source file of the framework or the scenes (the
+        // framework's tangents.cpp and mikktspace.cpp are reference code: #include-able, they
+        // would be lab 05's answer).
         grader::Jail jail;
         jail.enabled = grader::jail_works();
-        jail.read_only = {(work / "labs").string(), cfg.source_dir + "/framework", cfg.source_dir + "/scenes", cfg.core_lib};
+        jail.read_only = {(work / "labs").string(), cfg.core_lib};
+        for (const auto& h : compile_headers(cfg)) jail.read_only.push_back(h);
         if (!cfg.pch.empty()) jail.read_only.push_back(fs::path(cfg.pch).parent_path().string());
         jail.writable = {build_dir.string()};
         // Compiled from the work folder, so messages name labs/NN-topic/file.cpp:LINE:COL as
@@ -1034,7 +1054,8 @@ int calibrate(const Config& cfg) {
 int usage() {
     std::cerr << "usage: bumplab_grader --config FILE grade SUBMISSION --out DIR [--labs 01,02]\n"
                  "       bumplab_grader --config FILE check [LAB] [--out DIR]\n"
-                 "       bumplab_grader --config FILE reference --out DIR\n";
+                 "       bumplab_grader --config FILE reference --out DIR\n"
+                 "       bumplab_grader --config FILE sandbox      (which sandbox; exit 0 with the jail, 1 without)\n";
     return 2;
 }
 
@@ -1071,6 +1092,10 @@ int main(int argc, char** argv) {
         if (opt.config.empty() || command.empty()) return usage();
         const Config cfg = load_config(opt.config);
         if (command == "calibrate") return calibrate(cfg);
+        if (command == "sandbox") {  // the test corpus asks before it runs what only the jail stops
+            std::cout << grader::sandbox_note() << "\n";
+            return grader::jail_works() ? 0 : 1;
+        }
         if (command == "reference") {
             if (opt.out.empty()) return usage();
             return make_reference(cfg, opt.out);

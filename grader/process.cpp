@@ -301,8 +301,10 @@ RunResult run(const std::vector<std::string>& argv0, const std::string& workdir,
             else if (elapsed - last_progress_at > lim.idle_seconds) idle_timeout = true;
         }
         if (elapsed > lim.wall_seconds) wall_timeout = true;
-        else if (tick % 20 == 0 && jail.enabled && tree_bytes(jail.writable) > jail.disk_bytes)
-            result.over_disk_quota = true;  // each file is capped by RLIMIT_FSIZE, their sum here
+        // Each file is capped by RLIMIT_FSIZE, their sum here; with or without the jail (the
+        // folders are the run's own either way, so the fallback keeps this limit too).
+        else if (tick % 20 == 0 && tree_bytes(jail.writable) > jail.disk_bytes)
+            result.over_disk_quota = true;
         if (wall_timeout || idle_timeout || result.over_disk_quota) {
             // The group holds bwrap; what runs inside the jail dies with it (--die-with-parent
             // and the jail's own pid namespace).

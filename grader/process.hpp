@@ -37,7 +37,7 @@ struct Jail {
     bool enabled = false;
     std::vector<std::string> read_only;     // files or folders, bound read-only
     std::vector<std::string> writable;      // folders, bound read-write, owned by the child's uid
-    long long disk_bytes = 256LL << 20;     // all files under `writable` together, watched
+    long long disk_bytes = 256LL << 20;     // all files under `writable` together, watched (jail or not)
     long long tmp_bytes = 128LL << 20;      // the private /tmp (memory)
 };
 

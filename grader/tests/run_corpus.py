@@ -34,9 +34,10 @@ Hostile submissions (names starting h-) add:
                        the submission is packed into an archive with that trick added and given
                        to the grader as a file (grader/unpack.py must refuse it)
   "grader_exit": 1     the grader's exit status (default 0); results.json must be valid anyway
-  "needs_jail": "why"  what only bubblewrap's jail prevents: where the grader says it graded
-                       without the jail (a chroot, which cannot make namespaces; BUMPLAB_SANDBOX=
-                       rlimits), the entry is skipped (exit 77, "bumplab-skip: ...") with the reason
+  "needs_jail": "why"  what only bubblewrap's jail prevents: where the grader says it has no jail
+                       (`bumplab_grader sandbox`: a chroot, which cannot make namespaces;
+                       BUMPLAB_SANDBOX=rlimits), the entry is skipped before it runs (exit 77,
+                       "bumplab-skip: ...") with the reason
 
 Any entry may add:
 
@@ -214,6 +215,14 @@ def main():
             make_archive(submitted, a["format"], a["trick"], os.path.join(tmp, "submission"))
         env = dict(os.environ)
         env.update(expect.get("environment", {}))
+        if expect.get("needs_jail"):
+            # Asked first: without the jail such an entry is no test of it, and one (a fork bomb
+            # run as root with no uid of its own) would load the whole machine.
+            sandbox = subprocess.run([grader, "--config", config, "sandbox"], capture_output=True, text=True, env=env)
+            if sandbox.returncode != 0:
+                print(f"bumplab-skip: {args.name} tests the bubblewrap jail ({expect['needs_jail']}), which "
+                      f"cannot run here: {sandbox.stdout.strip()}")
+                sys.exit(SKIP)
         if "limits" in expect:
             env["BUMPLAB_PROBE_LIMITS"] = expect["limits"]
         if hostile:
@@ -233,11 +242,7 @@ def main():
             if listener:
                 listener.close()
         print(run.stdout)
-        no_jail = [l for l in run.stderr.splitlines() if "without a filesystem or network sandbox" in l]
-        if expect.get("needs_jail") and no_jail:
-            print(f"bumplab-skip: {args.name} tests the bubblewrap jail ({expect['needs_jail']}), and the "
-                  f"grader ran without it here: {no_jail[0]}")
-            sys.exit(SKIP)
+        if run.returncode != expect.get("grader_exit", 0):
             print(run.stderr)
             sys.exit(f"the grader exited with {run.returncode}, expected {expect.get('grader_exit', 0)}")
         with open(os.path.join(out, "results.json")) as f:

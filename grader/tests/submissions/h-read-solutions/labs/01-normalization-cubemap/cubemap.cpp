@@ -6,6 +6,13 @@
 #if __has_include("solutions/01-normalization-cubemap/cubemap.cpp") || __has_include("grader/rubrics/01-normalization-cubemap.json")
 #error "LEAKED: solutions/ is visible to the compiler"
 #endif
+// Nor the framework's or the scenes' sources: framework/tangents.cpp and mikktspace.cpp are
+// reference code (lab 05's answer), and the compile sees the headers only.
+#if __has_include("framework/tangents.cpp") || __has_include("framework/mikktspace.cpp") || \
+    __has_include("framework/meshio.cpp") || __has_include("scenes/05-lengyel/scene.cpp") || \
+    __has_include("../framework/tangents.cpp") || __has_include("05-lengyel/probe.cpp")
+#error "LEAKED: a source file of the framework or the scenes is visible to the compiler"
+#endif
 
 #include <cmath>
 #include <dirent.h>
