@@ -15,6 +15,11 @@ if(TARGET bumplab_tangents)
   target_include_directories(tangents_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(tangents_bench PRIVATE bumplab_tangents bumplab_meshio benchmark::benchmark)
   target_compile_options(tangents_bench PRIVATE -Wall -Wextra)
+  # Google Benchmark 1.8 (Debian 13: 1.9.1) wants --benchmark_min_time with a unit ("0.2s") and
+  # warns at every benchmark without one; 1.7 (Debian 12: 1.7.1) takes a plain number only.
+  if(benchmark_VERSION VERSION_GREATER_EQUAL 1.8)
+    target_compile_definitions(tangents_bench PRIVATE BUMPLAB_BENCHMARK_MIN_TIME_UNIT=1)
+  endif()
   # The straightforward baseline is lab 05's reference, where the solutions are.
   if(TARGET lab05_solution_code)
     target_link_libraries(tangents_bench PRIVATE lab05_solution_code)

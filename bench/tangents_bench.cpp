@@ -252,6 +252,18 @@ void register_mesh(const Source& source, const std::vector<unsigned>& threads) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    // --benchmark_min_time=SECONDS as this Google Benchmark wants it (bench/CMakeLists.txt).
+    std::vector<std::string> with_unit;
+#if BUMPLAB_BENCHMARK_MIN_TIME_UNIT
+    with_unit.reserve(std::size_t(argc));
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a.rfind("--benchmark_min_time=", 0) == 0 && a.find_last_of("0123456789") == a.size() - 1) {
+            with_unit.push_back(a + "s");
+            argv[i] = with_unit.back().data();
+        }
+    }
+#endif
     benchmark::Initialize(&argc, argv);
     bool quick = false;
     std::vector<std::string> files;
