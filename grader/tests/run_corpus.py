@@ -24,7 +24,11 @@ Hostile submissions (names starting h-) add:
                        build's bin/ and grader/lib/, and the output folder (but for the files
                        the grader writes there) are hashed before and after grading; any change
                        fails the entry, as does a file left anywhere in the run's temporary folder
-  "limits": "cpu=3,wall=6"   passed as BUMPLAB_PROBE_LIMITS, so endless loops end sooner
+  "limits": "cpu=3,wall=6"   passed as BUMPLAB_PROBE_LIMITS, so endless loops end sooner; an
+                       entry that expects the CPU limit (or another one) to end it sets the
+                       wall-clock limit well above the CPU limit (cpu=2,wall=30), so that a
+                       loaded machine, where a probe gets a fifth of a core, still reaches the
+                       CPU limit first (wall=12 was seen to fail with two test runs side by side)
   "environment": {"NAME": "VALUE"}   set in the grader's environment (a marker that no
                        compile or probe may see: grader::child_environment)
   "listen": PORT       a socket listens on 127.0.0.1:PORT while grading; a connection to it
