@@ -15,14 +15,19 @@ namespace grader {
 
 namespace {
 
+// "yours X; the reference Y" for a render test's renderers (test_output, report_html).
+std::string rendered_by(const TestResult& t) {
+    const auto said = [](const std::string& r) { return r.empty() ? std::string("(not recorded)") : r; };
+    return "yours " + said(t.renderer_student) + "; the reference " + said(t.renderer_reference);
+}
+
 std::string test_output(const TestResult& t) {
     std::ostringstream s;
     s << t.verdict << "\n";
     for (const auto& m : t.metrics) s << "  " << m << "\n";
     for (const auto& d : t.diagnostics) s << "  likely mistake: " << d << "\n";
     if (!t.renderer_student.empty() || !t.renderer_reference.empty())
-        s << "  rendered by: yours " << (t.renderer_student.empty() ? "(not recorded)" : t.renderer_student)
-          << "; the reference " << (t.renderer_reference.empty() ? "(not recorded)" : t.renderer_reference) << "\n";
+        s << "  rendered by: " << rendered_by(t) << "\n";
     if (!t.log.empty()) s << "\n" << t.log << "\n";
     return s.str();
 }
@@ -193,8 +198,7 @@ std::string report_html(const Report& r, const std::string& out_dir) {
                       << "\"><figcaption>" << caption << "</figcaption></figure>\n";
         }
         if (!t.renderer_student.empty() || !t.renderer_reference.empty())
-            h << "<p class=\"renderer\">Rendered by: yours " << html_escape(t.renderer_student.empty() ? "(not recorded)" : t.renderer_student)
-              << "; the reference " << html_escape(t.renderer_reference.empty() ? "(not recorded)" : t.renderer_reference) << "</p>\n";
+            h << "<p class=\"renderer\">Rendered by: " << html_escape(rendered_by(t)) << "</p>\n";
         if (!t.log.empty()) h << "<pre>" << html_escape(t.log) << "</pre>\n";
         h << "</div>\n";
     }
