@@ -20,6 +20,8 @@ find_package(glfw3 3.3 REQUIRED)
 find_package(glm REQUIRED)
 find_package(doctest REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+# The probes' system call filter (grader/probe_launcher.cpp).
+pkg_check_modules(SECCOMP REQUIRED IMPORTED_TARGET libseccomp)
 # OSMesa where Mesa still has it (Debian 12 and 13; Mesa 25.1 removed it): then it is the
 # offscreen default, else EGL (framework/context.hpp). -DBUMPLAB_WITH_OSMESA=OFF builds without
 # it where it is installed, as on a newer release.

@@ -38,6 +38,7 @@ function(add_lab folder)
   # The scene and the tests, compiled once and linked with either tree's lab library.
   list(TRANSFORM LAB_SCENE PREPEND ${scene_dir}/ OUTPUT_VARIABLE scene_sources)
   add_library(${id}_scene OBJECT ${scene_sources})
+  set_target_properties(${id}_scene PROPERTIES POSITION_INDEPENDENT_CODE ON)  # also in liblabNN_probe.so
   target_include_directories(${id}_scene PUBLIC ${scene_dir} ${BUMPLAB_SCENES_DIR})
   target_link_libraries(${id}_scene PUBLIC bumplab_gl)
   target_compile_definitions(${id}_scene PUBLIC BUMPLAB_COMMON_DIR="${BUMPLAB_SCENES_DIR}/common")
@@ -145,20 +146,29 @@ function(bumplab_add_probe folder nn student_cpp probe_sources uses trees)
       OUTPUT_NAME ${id}_code
       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/grader/lib/${tree})
   endforeach()
+  # The probe in two parts (grader/probe_launcher.cpp says why): the library that holds the
+  # probe's cases, the scene and the framework, and needs the lab's code (liblabNN_probe.so),
+  # and the executable that installs the system call filter and then loads it.
   list(TRANSFORM probe_sources PREPEND ${scene_dir}/ OUTPUT_VARIABLE probe_files)
-  add_executable(${id}_probe ${probe_files} $<TARGET_OBJECTS:${id}_scene>
-    ${CMAKE_SOURCE_DIR}/grader/probe_render.cpp)  # main(): grader/probe_main.cpp, in bumplab_probe
-  target_include_directories(${id}_probe PRIVATE ${scene_dir} ${BUMPLAB_SCENES_DIR})
-  target_link_libraries(${id}_probe PRIVATE bumplab_probe ${id}_student_shared)
+  add_library(${id}_probe_lib SHARED ${probe_files} $<TARGET_OBJECTS:${id}_scene>
+    ${CMAKE_SOURCE_DIR}/grader/probe_render.cpp ${CMAKE_SOURCE_DIR}/grader/probe_main.cpp)
+  target_include_directories(${id}_probe_lib PRIVATE ${scene_dir} ${BUMPLAB_SCENES_DIR})
+  target_link_libraries(${id}_probe_lib PRIVATE bumplab_probe ${id}_student_shared)
   foreach(used ${uses})
     get_property(used_dir GLOBAL PROPERTY BUMPLAB_LAB_${used}_DIR)
-    target_include_directories(${id}_probe PRIVATE ${used_dir})
-    target_link_libraries(${id}_probe PRIVATE lab${used}_student_shared)
+    target_include_directories(${id}_probe_lib PRIVATE ${used_dir})
+    target_link_libraries(${id}_probe_lib PRIVATE lab${used}_student_shared)
   endforeach()
-  target_compile_definitions(${id}_probe PRIVATE
+  target_compile_definitions(${id}_probe_lib PRIVATE
     BUMPLAB_SCENE_DIR="${scene_dir}" BUMPLAB_COMMON_DIR="${BUMPLAB_SCENES_DIR}/common")
   # No run path: the grader says where the lab's library is (LD_LIBRARY_PATH), and a probe
   # started without it fails at once instead of quietly loading the stubs.
-  set_target_properties(${id}_probe PROPERTIES SKIP_BUILD_RPATH ON)
+  set_target_properties(${id}_probe_lib PROPERTIES SKIP_BUILD_RPATH ON OUTPUT_NAME ${id}_probe
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/grader/lib/probe)
+  add_executable(${id}_probe ${CMAKE_SOURCE_DIR}/grader/probe_launcher.cpp)
+  target_compile_definitions(${id}_probe PRIVATE BUMPLAB_PROBE_LIBRARY="lib${id}_probe.so")
+  target_link_libraries(${id}_probe PRIVATE PkgConfig::SECCOMP ${CMAKE_DL_LIBS})
+  target_compile_options(${id}_probe PRIVATE -Wall -Wextra)
+  add_dependencies(${id}_probe ${id}_probe_lib)
   set_property(GLOBAL APPEND PROPERTY BUMPLAB_PROBE_LABS ${folder})
 endfunction()

@@ -34,6 +34,7 @@ add_library(bumplab_meshio STATIC meshio.cpp)
 target_link_libraries(bumplab_meshio PUBLIC bumplab_core
   PRIVATE tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
 target_compile_options(bumplab_meshio PRIVATE -Wall -Wextra)
+set_target_properties(bumplab_meshio PROPERTIES POSITION_INDEPENDENT_CODE ON)  # in liblabNN_probe.so
 
 # --- Tangents at scale (tangents.hpp): lab 05's Lengyel method on threads, for big meshes.
 # Optional: a copy without tangents.cpp (a student kit: it is lab 05's answer) has no target.
@@ -66,6 +67,7 @@ add_library(bumplab_gl STATIC
   runner.cpp)
 target_link_libraries(bumplab_gl PUBLIC bumplab_core bumplab_glad PRIVATE glfw ${CMAKE_DL_LIBS})
 target_compile_options(bumplab_gl PRIVATE -Wall -Wextra)
+set_target_properties(bumplab_gl PROPERTIES POSITION_INDEPENDENT_CODE ON)  # in liblabNN_probe.so
 # The runner's --export writes glTF; scenes may read mesh files.
 target_link_libraries(bumplab_gl PUBLIC bumplab_meshio)
 if(OSMESA_FOUND)

@@ -1,12 +1,16 @@
 # The grader: the probe library every lab's probe links, and the grader executable.
 find_package(nlohmann_json 3 REQUIRED)
 
-# probe_main.cpp holds main(): the linker takes it from here for every labNN_probe.
-add_library(bumplab_probe STATIC probe.cpp probe_main.cpp)
-target_link_libraries(bumplab_probe PUBLIC bumplab_gl nlohmann_json::nlohmann_json)
+# probe_main.cpp (compiled into each liblabNN_probe.so, cmake/AddLab.cmake) holds
+# bumplab_probe_main(), which every liblabNN_probe.so exports and the
+# probe's main() (probe_launcher.cpp, in cmake/AddLab.cmake) calls once its system call filter
+# is in place. Position-independent: it goes into those shared libraries.
+add_library(bumplab_probe STATIC probe.cpp)
+target_link_libraries(bumplab_probe PUBLIC bumplab_gl nlohmann_json::nlohmann_json PkgConfig::SECCOMP)
 target_include_directories(bumplab_probe PUBLIC ${CMAKE_SOURCE_DIR})
+set_target_properties(bumplab_probe PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-add_executable(bumplab_grader grader_main.cpp process.cpp outputs.cpp metrics.cpp report.cpp)
+add_executable(bumplab_grader grader_main.cpp process.cpp view.cpp outputs.cpp metrics.cpp report.cpp)
 target_link_libraries(bumplab_grader PRIVATE bumplab_core nlohmann_json::nlohmann_json PkgConfig::STB)
 target_compile_options(bumplab_grader PRIVATE -Wall -Wextra)
 
@@ -52,7 +56,7 @@ foreach(folder ${labs})
   list(TRANSFORM uses PREPEND "\"" OUTPUT_VARIABLE qu)
   list(TRANSFORM qu APPEND "\"")
   list(JOIN qu ", " uses_json)
-  list(APPEND lab_entries "    {\"folder\": \"${folder}\", \"id\": \"${nn}\", \"files\": [${files_json}], \"uses\": [${uses_json}], \"scene_dir\": \"${dir}\", \"probe\": \"$<TARGET_FILE:lab${nn}_probe>\"}")
+  list(APPEND lab_entries "    {\"folder\": \"${folder}\", \"id\": \"${nn}\", \"files\": [${files_json}], \"uses\": [${uses_json}], \"scene_dir\": \"${dir}\", \"probe\": \"$<TARGET_FILE:lab${nn}_probe>\", \"probe_lib\": \"$<TARGET_FILE:lab${nn}_probe_lib>\"}")
 endforeach()
 list(JOIN lab_entries ",\n" labs_json)
 file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/grader/config.json CONTENT "{
@@ -94,6 +98,17 @@ set_tests_properties("grader report.html loads in headless chromium" PROPERTIES 
 
 add_test(NAME "grader reference cache: reused, and remade for a changed probe"
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_reference_cache.py --build ${CMAKE_BINARY_DIR})
+
+# The census of the sandbox (tests/test_census.py): what a probe's and a compile's code can
+# reach, with bubblewrap (against an exact allow-list) and without (BUMPLAB_SANDBOX=rlimits,
+# as root: nothing of the repository, the build, the output or the submission).
+foreach(what probe compile)
+  foreach(mode jail fallback)
+    add_test(NAME "grader sandbox census: ${what}, ${mode}"
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_census.py --build ${CMAKE_BINARY_DIR} ${what} ${mode})
+    set_tests_properties("grader sandbox census: ${what}, ${mode}" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  endforeach()
+endforeach()
 
 add_test(NAME "grader unpacks archives safely"
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_unpack.py)

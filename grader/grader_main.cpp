@@ -19,7 +19,9 @@
 #include <mutex>
 #include <sstream>
 #include <cerrno>
+#include <csignal>
 #include <cstring>
+#include <sys/stat.h>
 #include <sys/statvfs.h>
 #include <thread>
 #include <fcntl.h>
@@ -33,6 +35,7 @@
 #include "grader/outputs.hpp"
 #include "grader/process.hpp"
 #include "grader/report.hpp"
+#include "grader/view.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -40,7 +43,7 @@ using nlohmann::json;
 namespace {
 
 struct LabInfo {
-    std::string folder, id, scene_dir, probe;
+    std::string folder, id, scene_dir, probe, probe_lib;  // probe_lib: liblabNN_probe.so
     std::vector<std::string> files, uses;
 };
 
@@ -65,6 +68,7 @@ Config load_config(const std::string& path) {
     for (const auto& l : j.at("labs")) {
         LabInfo lab;
         lab.folder = l.at("folder"), lab.id = l.at("id"), lab.scene_dir = l.at("scene_dir"), lab.probe = l.at("probe");
+        lab.probe_lib = l.at("probe_lib");
         lab.files = l.at("files").get<std::vector<std::string>>();
         lab.uses = l.value("uses", std::vector<std::string>{});
         c.labs.push_back(lab);
@@ -80,6 +84,27 @@ std::string read_file(const fs::path& p) {
 }
 
 void write_text(const fs::path& p, const std::string& text) { bumplab::write_file_atomic(p.string(), text.data(), text.size()); }
+
+// The grading's scratch folder, in the system's temporary folder (mode 0711: a student uid
+// of the fallback can reach the folders below that are its own, and list none): the staged
+// submission, the compiles, the probes' views and run folders. Student processes see only
+// their views, and the paths they see name no folder of the instructor's. Made by main(),
+// removed when it ends (kept with BUMPLAB_KEEP_WORK=1, and then named on stderr).
+struct Scratch {
+    fs::path root;
+    std::atomic<long> views{0};
+    fs::path next_view(const std::string& what) { return root / "views" / (what + "-" + std::to_string(views++)); }
+} scratch;
+
+// Without the jail, /tmp is the machine's, shared by every run: a child gets a temporary
+// folder (and HOME) of its own in the scratch folder instead, writable by it alone. In the
+// jail, /tmp is private already. Returns the variables that say so.
+std::vector<std::string> private_tmp(grader::View& v) {
+    if (v.jailed()) return {};
+    const std::string t = v.writable("tmp", scratch.root / "tmp" / v.folder().filename());
+    chmod((scratch.root / "tmp").c_str(), 0711);
+    return {"TMPDIR=" + t, "HOME=" + t};
+}
 
 // "" when the file system holding `dir` has room left, else what is wrong with it. Graded on
 // a full disk, a compile or a probe fails for want of space (ENOSPC, or a file it could not
@@ -193,6 +218,10 @@ std::vector<RubricTest> load_rubric(const Config& cfg, const LabInfo& lab) {
         want(cmp, "compare.", "output", json::value_t::string, false);
         want(cmp, "compare.", "metric", json::value_t::string, false);
         want(cmp, "compare.", "groups", json::value_t::string, true);
+        want(cmp, "compare.", "distinctive_input", json::value_t::object, true);
+        if (cmp.contains("distinctive_input"))
+            for (const char* key : {"baseline", "input", "with"})
+                want(cmp["distinctive_input"], "compare.distinctive_input.", key, json::value_t::string, false);
         if (!metrics.count(cmp["metric"].get<std::string>()))
             bad("compare.metric '" + cmp["metric"].get<std::string>() +
                 "' is not one of vectors, scalars, texels, image, tangents, mesh");
@@ -218,6 +247,11 @@ std::vector<RubricTest> load_rubric(const Config& cfg, const LabInfo& lab) {
                 throw RubricError(path.string() + ": test '" + r.name + "': case.inputs." + name + ".test names no test of this rubric ('" +
                                       from["test"].get<std::string>() + "')",
                                   hint);
+        const json& cmp = r.spec["compare"];
+        if (cmp.contains("distinctive_input") && !names.count(cmp["distinctive_input"]["baseline"].get<std::string>()))
+            throw RubricError(path.string() + ": test '" + r.name + "': compare.distinctive_input.baseline names no test of this rubric ('" +
+                                  cmp["distinctive_input"]["baseline"].get<std::string>() + "')",
+                              hint);
     }
     return tests;
 }
@@ -248,19 +282,47 @@ fs::path find_labs_root(const fs::path& submission) {
     return submission;
 }
 
-// The headers a lab's compile may include: every .hpp and .h under framework/ and scenes/
-// (the lab headers and what they include), as files; nothing else of those folders.
-std::vector<std::string> compile_headers(const Config& cfg) {
-    std::vector<std::string> out;
-    for (const char* dir : {"framework", "scenes"}) {
+// The headers a lab's compile may include, relative to source_dir: the lab's header
+// (scenes/NN-topic/labNN.hpp), those of the labs it uses and the precompiled header's
+// (grader/student_pch.hpp), and what they include, found as the compiler would; nothing else
+// of the repository. framework/tangents.hpp and mikktspace.hpp (the reference's generators,
+// which the student kit leaves out) are not among them: no lab header includes them.
+std::vector<std::string> compile_headers(const Config& cfg, const LabInfo& lab) {
+    const fs::path src = fs::path(cfg.source_dir);
+    std::vector<fs::path> search = {src, src / "scenes", fs::path(lab.scene_dir)};
+    std::vector<fs::path> todo = {fs::path(lab.scene_dir) / ("lab" + lab.id + ".hpp"), src / "grader" / "student_pch.hpp"};
+    for (const auto& u : lab.uses)
+        for (const auto& other : cfg.labs)
+            if (other.id == u) {
+                search.push_back(other.scene_dir);
+                todo.push_back(fs::path(other.scene_dir) / ("lab" + other.id + ".hpp"));
+            }
+    std::set<std::string> seen;
+    while (!todo.empty()) {
+        const fs::path f = todo.back();
+        todo.pop_back();
         std::error_code ec;
-        for (auto it = fs::recursive_directory_iterator(fs::path(cfg.source_dir) / dir, ec);
-             !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
-            const std::string ext = it->path().extension().string();
-            if ((ext == ".hpp" || ext == ".h") && it->is_regular_file(ec)) out.push_back(it->path().string());
+        const std::string rel = fs::relative(f, src, ec).generic_string();
+        if (ec || rel.rfind("..", 0) == 0 || !fs::is_regular_file(f, ec) || !seen.insert(rel).second) continue;
+        std::ifstream in(f);
+        for (std::string line; std::getline(in, line);) {
+            const auto hash = line.find_first_not_of(" \t");
+            if (hash == std::string::npos || line.compare(hash, 1, "#") != 0) continue;
+            const auto inc = line.find("include", hash), q1 = line.find('"', hash), q2 = line.rfind('"');
+            if (inc == std::string::npos || q1 == std::string::npos || q2 <= q1) continue;
+            const std::string name = line.substr(q1 + 1, q2 - q1 - 1);
+            std::vector<fs::path> where = {f.parent_path()};
+            where.insert(where.end(), search.begin(), search.end());
+            for (const auto& d : where)
+                if (fs::is_regular_file(d / name, ec)) {
+                    todo.push_back(fs::weakly_canonical(d / name));
+                    break;
+                }
         }
     }
-    std::sort(out.begin(), out.end());
+    std::vector<std::string> out;
+    for (const auto& rel : seen)
+        if (rel.rfind("framework/", 0) == 0 || rel.rfind("scenes/", 0) == 0) out.push_back(rel);
     return out;
 }
 
@@ -300,7 +362,12 @@ Stage stage_and_compile(const Config& cfg, const std::vector<LabInfo>& labs, con
     }
     std::sort(st.ignored.begin(), st.ignored.end());
 
-    fs::create_directories(work / "lib");
+    // The staged files and the compiled libraries are the grader's: the probes get theirs in
+    // their views (hard links), and no student uid of the fallback reads these folders.
+    for (const char* d : {"lib", "labs"}) {
+        fs::create_directories(work / d);
+        chmod((work / d).c_str(), 0700);
+    }
     for (const auto& lab : labs) {
         const fs::path dst = work / "labs" / lab.folder;
         fs::create_directories(dst);
@@ -322,38 +389,48 @@ Stage stage_and_compile(const Config& cfg, const std::vector<LabInfo>& labs, con
     compile_limits.address_space_bytes = 4LL << 30;
     std::mutex mutex;
     auto compile = [&](const LabInfo& lab) {
-        std::vector<std::string> cmd = {cfg.cxx, "-std=c++17", "-O1", "-fPIC", "-shared", "-fdiagnostics-color=never"};
+        // The compile's sandbox (grader/view.hpp): a view holding the lab's staged .cpp files,
+        // the headers a lab may include (compile_headers), the precompiled header and the
+        // core library, each under /bumplab; it writes only its build folder. Not solutions/,
+        // the rubrics, the output, the build, nor any source file of the framework or the
+        // scenes (the framework's tangents.cpp would be lab 05's answer).
+        grader::View view(scratch.next_view("compile-" + lab.id));
+        const fs::path src(cfg.source_dir);
+        auto in_src = [&](const fs::path& p) {
+            return view.at("src/" + fs::relative(p, src).generic_string());
+        };
+        for (const auto& h : compile_headers(cfg, lab)) view.file("src/" + h, src / h);
+        // A compiler outside /usr (a course's wrapper) is given to the compile as one file.
+        const std::string cxx = cfg.cxx.rfind("/usr/", 0) == 0
+                                    ? cfg.cxx
+                                    : view.file("bin/" + fs::path(cfg.cxx).filename().string(), cfg.cxx);
+        std::vector<std::string> cmd = {cxx, "-std=c++17", "-O1", "-fPIC", "-shared", "-fdiagnostics-color=never"};
         // The precompiled common headers (grader/student_pch.hpp); -Winvalid-pch says so if
         // GCC cannot use them, and the compile goes on without.
-        if (!cfg.pch.empty()) cmd.insert(cmd.end(), {"-Winvalid-pch", "-include", cfg.pch});
-        cmd.push_back("-I" + lab.scene_dir);
-        for (const auto& inc : cfg.include_dirs) cmd.push_back("-I" + inc);
+        if (!cfg.pch.empty()) {
+            view.file("pch/student_pch.hpp.gch", cfg.pch + ".gch");
+            cmd.insert(cmd.end(), {"-Winvalid-pch", "-include", view.file("pch/student_pch.hpp", cfg.pch)});
+        }
+        cmd.push_back("-I" + in_src(lab.scene_dir));
+        for (const auto& inc : cfg.include_dirs) cmd.push_back("-I" + in_src(inc));
         for (const auto& u : lab.uses)
             for (const auto& other : cfg.labs)
-                if (other.id == u) cmd.push_back("-I" + other.scene_dir);
+                if (other.id == u) cmd.push_back("-I" + in_src(other.scene_dir));
         for (const auto& f : lab.files)
-            if (f.size() > 4 && f.substr(f.size() - 4) == ".cpp") cmd.push_back("labs/" + lab.folder + "/" + f);
-        cmd.push_back(cfg.core_lib);
-        cmd.push_back("-o");
-        // The library is built in a folder of this lab's own (the only one its jail may write)
-        // and moved into lib/ afterwards.
+            if (f.size() > 4 && f.substr(f.size() - 4) == ".cpp") {
+                // Compiled from the view's root, so messages name labs/NN-topic/file.cpp:LINE:COL
+                // as the student knows it.
+                const std::string place = "labs/" + lab.folder + "/" + f;
+                view.file(place, work / place);
+                cmd.push_back(place);
+            }
+        cmd.push_back(view.file("lib/libbumplab_core.a", cfg.core_lib));
+        // The library is built in a folder of this lab's own (the only one the compile may
+        // write) and moved into lib/ afterwards.
         const fs::path build_dir = work / ("build-" + lab.id), library = "liblab" + lab.id + "_code.so";
-        fs::create_directories(build_dir);
-        cmd.push_back((build_dir / library).string());
-        // The sandbox (grader/process.hpp): the compiler sees the staged labs, the framework's
-        // and scenes' headers, each bound on its own, and the core library; not solutions/, the
-        // rubrics or the output, and no source file of the framework or the scenes (the
-        // framework's tangents.cpp and mikktspace.cpp are reference code: #include-able, they
-        // would be lab 05's answer).
-        grader::Jail jail;
-        jail.enabled = grader::jail_works();
-        jail.read_only = {(work / "labs").string(), cfg.core_lib};
-        for (const auto& h : compile_headers(cfg)) jail.read_only.push_back(h);
-        if (!cfg.pch.empty()) jail.read_only.push_back(fs::path(cfg.pch).parent_path().string());
-        jail.writable = {build_dir.string()};
-        // Compiled from the work folder, so messages name labs/NN-topic/file.cpp:LINE:COL as
-        // the student knows it.
-        const grader::RunResult r = grader::run(cmd, work.string(), {}, compile_limits, jail);
+        cmd.push_back("-o");
+        cmd.push_back(view.writable("build", build_dir) + "/" + library.string());
+        const grader::RunResult r = grader::run(cmd, view.at(""), private_tmp(view), compile_limits, view.jail(true));
         std::error_code ec;
         if (r.verdict == grader::Verdict::ok) fs::rename(build_dir / library, work / "lib" / library, ec);
         if (r.verdict != grader::Verdict::ok) {
@@ -411,6 +488,7 @@ struct ProbeJob {
     std::map<std::string, std::string> inputs;
     fs::path dir;
     std::vector<std::string> extra_env;
+    bool untrusted = false;  // the submission's code runs in it (not the reference's)
 };
 
 grader::Limits probe_limits(const ProbeJob& job) {
@@ -421,38 +499,103 @@ grader::Limits probe_limits(const ProbeJob& job) {
     return lim;
 }
 
-std::vector<std::string> probe_env(const ProbeJob& job) {
-    std::string ld;
-    for (const auto& d : job.lib_dirs) ld += (ld.empty() ? "" : ":") + d;
-    std::vector<std::string> env = {"LD_LIBRARY_PATH=" + ld, "LD_BIND_NOW=1", "LP_NUM_THREADS=1"};
-    env.insert(env.end(), job.extra_env.begin(), job.extra_env.end());  // later entries win
-    return env;
+// A scene folder's run-time files (shaders, textures), relative to it: not its sources.
+std::vector<std::string> scene_files(const fs::path& dir) {
+    static const std::set<std::string> sources = {".cpp", ".hpp", ".h", ".txt", ".cmake", ".py", ".md"};
+    std::vector<std::string> out;
+    std::error_code ec;
+    for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
+        if (it->is_regular_file(ec) && !sources.count(it->path().extension().string()))
+            out.push_back(fs::relative(it->path(), dir).generic_string());
+    std::sort(out.begin(), out.end());
+    return out;
 }
 
-// The sandbox (grader/process.hpp, docs/grader.md): the probe sees its binary, the
-// libraries it loads, its scene's files and scenes/common, the lab folder it runs
-// (the staged submission's, or solutions/NN for the reference's own runs) and its input
-// files, all read-only; it writes only its own folder.
-void add_to_jail(const Config& cfg, const ProbeJob& job, grader::Jail& jail) {
-    const LabInfo& lab = *job.lab;
-    std::vector<std::string> ro = {fs::path(lab.probe).parent_path().string(), lab.scene_dir,
-                                   (fs::path(lab.scene_dir).parent_path() / "common").string(), job.lab_dir};
+// One probe process (a case, or a batch of one tree's cases) staged in a view of its own
+// (grader/view.hpp): what it sees, and how it is started.
+struct ProbeStage {
+    std::unique_ptr<grader::View> view;
+    std::string probe;             // the probe executable, as the child knows it
+    std::vector<std::string> env;  // its environment (grader::child_environment adds the rest)
+    std::vector<std::string> dirs; // each job's run folder, as the child knows it
+    bool untrusted = false;
+};
+
+// The sandbox of a probe (docs/grader.md, "The sandbox"): /bumplab/probe and, in
+// /bumplab/lib, the probe's library and the lab's code (for each lab it loads, from the first
+// of the job's library folders that has it: the submission's, then the stubs'); its scenes'
+// run-time files in /bumplab/scenes/NN-topic; the lab folder's files in /bumplab/lab; job
+// K's input files in /bumplab/in/K and its run folder, the only one it writes, at
+// /bumplab/run/K. Nothing else of the build, the repository or the output.
+ProbeStage stage_probe(const Config& cfg, const std::vector<ProbeJob>& jobs) {
+    const ProbeJob& first = jobs.front();
+    const LabInfo& lab = *first.lab;
+    ProbeStage st;
+    st.view = std::make_unique<grader::View>(scratch.next_view("probe-" + lab.id));
+    grader::View& v = *st.view;
+    st.probe = v.file("probe", lab.probe);
+    v.file("lib/liblab" + lab.id + "_probe.so", lab.probe_lib);
+    std::vector<const LabInfo*> loaded = {&lab};
     for (const auto& u : lab.uses)
         for (const auto& other : cfg.labs)
-            if (other.id == u) ro.push_back(other.scene_dir);
-    ro.insert(ro.end(), job.lib_dirs.begin(), job.lib_dirs.end());
-    for (const auto& [name, file] : job.inputs) ro.push_back(file);
-    for (const auto& p : ro)
-        if (std::find(jail.read_only.begin(), jail.read_only.end(), p) == jail.read_only.end()) jail.read_only.push_back(p);
-    jail.writable.push_back(fs::absolute(job.dir).string());
+            if (other.id == u) loaded.push_back(&other);
+    for (const LabInfo* l : loaded) {
+        const std::string name = "liblab" + l->id + "_code.so";
+        for (const auto& d : first.lib_dirs)
+            if (fs::is_regular_file(fs::path(d) / name)) {
+                v.file("lib/" + name, fs::path(d) / name);
+                break;
+            }
+        for (const auto& f : scene_files(l->scene_dir)) v.file("scenes/" + l->folder + "/" + f, fs::path(l->scene_dir) / f);
+    }
+    const fs::path common = fs::path(lab.scene_dir).parent_path() / "common";
+    for (const auto& f : scene_files(common)) v.file("scenes/common/" + f, common / f);
+    for (const auto& f : lab.files)
+        if (fs::is_regular_file(fs::path(first.lab_dir) / f)) v.file("lab/" + f, fs::path(first.lab_dir) / f);
+    for (std::size_t k = 0; k < jobs.size(); ++k) {
+        const ProbeJob& job = jobs[k];
+        fs::remove_all(job.dir);
+        const std::string run = v.writable("run/" + std::to_string(k), job.dir);
+        // The folders above a run folder: passable, not listable, by a fallback student uid.
+        chmod(job.dir.parent_path().c_str(), 0711), chmod(job.dir.parent_path().parent_path().c_str(), 0711);
+        fs::create_directories(job.dir / "out");
+        json inputs = json::object();
+        for (const auto& [name, file] : job.inputs)
+            inputs[name] = v.file("in/" + std::to_string(k) + "/" + name + fs::path(file).extension().string(), file);
+        const json c = {{"kind", job.case_spec.at("kind")}, {"params", job.case_spec.value("params", json::object())},
+                        {"lab_dir", v.at("lab")}, {"inputs", inputs}};
+        write_text(job.dir / "case.json", c.dump());
+        st.dirs.push_back(run);
+        st.untrusted = st.untrusted || job.untrusted;
+    }
+    // No shader cache: Mesa would keep one in $HOME/.cache, and a cache that one run writes
+    // and another reads is a way for student code to change the reference's pictures.
+    st.env = {"LD_LIBRARY_PATH=" + v.at("lib"), "BUMPLAB_SCENES=" + v.at("scenes"), "LD_BIND_NOW=1", "LP_NUM_THREADS=1",
+              "MESA_SHADER_CACHE_DISABLE=true"};
+    for (const auto& e : private_tmp(v)) st.env.push_back(e);
+    st.env.insert(st.env.end(), first.extra_env.begin(), first.extra_env.end());  // later entries win
+    return st;
 }
 
-void prepare_probe(const ProbeJob& job) {
-    fs::remove_all(job.dir);
-    fs::create_directories(job.dir / "out");
-    json c = {{"kind", job.case_spec.at("kind")}, {"params", job.case_spec.value("params", json::object())},
-              {"lab_dir", job.lab_dir}, {"inputs", job.inputs}};
-    write_text(job.dir / "case.json", c.dump());
+// "your code tried to run a program (execve): not allowed while grading", from the line
+// the probe's system call filter writes (grader/probe_launcher.cpp); "" when there is none.
+std::string blocked_call_verdict(const std::string& log) {
+    const std::string marker = "bumplab-blocked: ";
+    const auto at = log.find(marker);
+    if (at == std::string::npos) return "";
+    std::string call = log.substr(at + marker.size(), log.find('\n', at) - at - marker.size());
+    call.erase(std::remove_if(call.begin(), call.end(), [](char c) { return !std::isalnum((unsigned char)c) && c != '_' && c != ' ' && c != '(' && c != ')'; }),
+               call.end());
+    call = call.substr(0, 40);
+    std::string what = "made a system call";
+    if (call == "execve" || call == "execveat") what = "tried to run a program";
+    else if (call == "fork" || call == "vfork") what = "tried to start a process";
+    else if (call == "ptrace" || call.rfind("process_vm", 0) == 0) what = "tried to look into another process";
+    else if (call == "socket") what = "tried to open a network connection";
+    else if (call == "mount" || call == "umount2" || call == "unshare" || call == "setns" || call == "pivot_root" ||
+             call == "chroot" || call.rfind("clone", 0) == 0)
+        what = "tried to change what it can see (namespaces, mounts)";
+    return "your code " + what + " (" + call + "): not allowed while grading";
 }
 
 // How the probe ended, in the feedback's words, and its outputs read back as untrusted data.
@@ -460,6 +603,19 @@ ProbeRun finish_probe(const ProbeJob& job, const grader::RunResult& r, const gra
     ProbeRun pr;
     pr.dir = job.dir;
     pr.log = r.output;
+    // A call the filter blocked is named as such, whatever the process did next.
+    if (const std::string blocked = blocked_call_verdict(r.output); !blocked.empty()) {
+        pr.verdict = blocked;
+        return pr;
+    }
+    // Killed by SIGSYS without the line: the filter's signal arrived while signals were
+    // blocked (posix_spawn, behind system() and popen(), blocks them all), so the kernel
+    // ended the process. Nothing else sends SIGSYS.
+    if (r.verdict == grader::Verdict::crashed && r.signal == SIGSYS) {
+        pr.verdict = "your code made a system call that is not allowed while grading (SIGSYS): starting a process "
+                     "or a program (system(), popen(), fork()), a network socket, ptrace, namespaces";
+        return pr;
+    }
     if (r.verdict != grader::Verdict::ok) {
         pr.verdict = grader::describe(r, lim);
         if (r.verdict == grader::Verdict::failed_exit && r.exit_code == 3)
@@ -500,12 +656,9 @@ ProbeRun run_probe(const Config& cfg, const ProbeJob& job, const Prefetched* don
         const auto it = done->find(job.dir.string());
         if (it != done->end()) return finish_probe(job, it->second, lim);
     }
-    prepare_probe(job);
-    grader::Jail jail;
-    jail.enabled = grader::jail_works();
-    add_to_jail(cfg, job, jail);
-    const grader::RunResult r =
-        grader::run({job.lab->probe, "--case", "case.json", "--out", "out"}, job.dir.string(), probe_env(job), lim, jail);
+    const ProbeStage st = stage_probe(cfg, {job});
+    const grader::RunResult r = grader::run({st.probe, "--case", "case.json", "--out", "out"}, st.dirs[0], st.env, lim,
+                                            st.view->jail(st.untrusted));
     {
         std::lock_guard<std::mutex> lock(timings.mutex);
         timings.cases_alone += 1;
@@ -526,35 +679,30 @@ ProbeRun run_probe(const Config& cfg, const LabInfo& lab, const json& case_spec,
 // whole runs in one jail that sees what all its cases see and writes only their folders.
 // A case the batch did not finish (the probe process died, or stopped making progress) is
 // not in the result: the caller runs it on its own, as before.
-void run_batch(const Config& cfg, const std::vector<ProbeJob>& jobs, const fs::path& batch_file, Prefetched& done,
+void run_batch(const Config& cfg, const std::vector<ProbeJob>& jobs, Prefetched& done,
                std::mutex& mutex) {
     if (jobs.empty()) return;
     grader::Limits batch_lim;
     batch_lim.wall_seconds = 5, batch_lim.cpu_seconds = 1, batch_lim.idle_seconds = 0;
     json cases = json::array();
-    grader::Jail jail;
-    jail.enabled = grader::jail_works();
-    for (const ProbeJob& job : jobs) {
-        prepare_probe(job);
-        add_to_jail(cfg, job, jail);
-        const grader::Limits lim = probe_limits(job);
-        cases.push_back({{"dir", fs::absolute(job.dir).string()}, {"cpu_seconds", lim.cpu_seconds},
+    const ProbeStage st = stage_probe(cfg, jobs);
+    for (std::size_t k = 0; k < jobs.size(); ++k) {
+        const grader::Limits lim = probe_limits(jobs[k]);
+        cases.push_back({{"dir", st.dirs[k]}, {"cpu_seconds", lim.cpu_seconds},
                          {"wall_seconds", lim.wall_seconds}, {"memory_bytes", double(lim.address_space_bytes)}});
         batch_lim.wall_seconds += lim.wall_seconds;
         batch_lim.cpu_seconds = std::max(batch_lim.cpu_seconds, lim.cpu_seconds);
         batch_lim.address_space_bytes = std::max(batch_lim.address_space_bytes, lim.address_space_bytes);
         batch_lim.idle_seconds = std::max(batch_lim.idle_seconds, lim.wall_seconds + 5);
     }
-    write_text(batch_file, json{{"cases", cases}}.dump());
-    jail.read_only.push_back(fs::absolute(batch_file).string());
+    const std::string batch = st.view->text("batch.json", json{{"cases", cases}}.dump());
     auto finished = [&] {
         long n = 0;
         std::error_code ec;
         for (const ProbeJob& job : jobs) n += fs::exists(job.dir / "status.json", ec) ? 1 : 0;
         return n;
     };
-    grader::run({jobs.front().lab->probe, "--batch", fs::absolute(batch_file).string()},
-                fs::absolute(jobs.front().dir).string(), probe_env(jobs.front()), batch_lim, jail, finished);
+    grader::run({st.probe, "--batch", batch}, st.dirs[0], st.env, batch_lim, st.view->jail(st.untrusted), finished);
     {
         std::lock_guard<std::mutex> lock(timings.mutex);
         timings.batches += 1;
@@ -604,7 +752,7 @@ std::string build_identity(const Config& cfg, const LabInfo& lab) {
     static std::map<std::string, std::string> known;
     std::lock_guard<std::mutex> lock(mutex);
     if (const auto it = known.find(lab.folder); it != known.end()) return it->second;
-    std::uint64_t h = fnv(read_file(lab.probe));
+    std::uint64_t h = fnv(read_file(lab.probe_lib), fnv(read_file(lab.probe)));
     std::set<fs::path> scene_dirs{fs::path(lab.scene_dir), fs::path(lab.scene_dir).parent_path() / "common"};
     std::vector<std::string> ids{lab.id};
     for (const auto& used : lab.uses)
@@ -709,8 +857,7 @@ grader::Report grade(const Config& cfg, const Options& opt) {
     report.title = opt.public_only ? std::string("bumplab self-check (public tests)")
                                    : "bumplab: " + fs::path(opt.submission).filename().string();
     const fs::path out = fs::absolute(opt.out);
-    const fs::path work = out / ".work";
-    fs::remove_all(work);
+    const fs::path work = scratch.root;  // the grading's own scratch folder (main() makes it)
     fs::create_directories(out / "images");
     std::vector<LabInfo> labs;
     for (const auto& lab : cfg.labs)
@@ -780,9 +927,34 @@ grader::Report grade(const Config& cfg, const Options& opt) {
             const fs::path dir = work / "runs" / lab.folder / slug(t.name);
             if (t.run_with == "reference")
                 return ProbeJob{&lab, t.spec.at("case"), cfg.source_dir + "/solutions/" + lab.folder, {cfg.solution_lib_dir}, inputs, dir, {}};
-            return ProbeJob{&lab, t.spec.at("case"), (work / "labs" / lab.folder).string(), student_libs, inputs, dir, {}};
+            return ProbeJob{&lab, t.spec.at("case"), (work / "labs" / lab.folder).string(), student_libs, inputs, dir, {}, true};
         };
         Prefetched done;  // this wave's runs, made ahead in batches
+        // A test with a distinctive input (compare.distinctive_input: {"baseline": TEST,
+        // "input": "u_normalize_cube", "with": "a 2x2 cube map"}) renders what the baseline
+        // test renders, but with an input under which the reference's picture changes. If the
+        // submission's picture did not change while the reference's did, the shader ignores
+        // that input: the diagnostic names it. "" when that is not what happened.
+        auto ignored_input = [&](const json& cmp, const grader::Output& mine, const grader::Output& theirs) -> std::string {
+            const json& d = cmp.at("distinctive_input");
+            const std::string baseline = d.at("baseline");
+            ProbeRun my_base, their_base;
+            {
+                std::lock_guard<std::mutex> lock(mutex);
+                const auto s = student_runs.find(baseline), r = reference_runs.find(baseline);
+                if (s == student_runs.end() || r == reference_runs.end()) return "";
+                my_base = s->second, their_base = r->second;
+            }
+            const std::string output = cmp.at("output");
+            if (!my_base.ok || !their_base.ok || !my_base.outputs.items.count(output) || !their_base.outputs.items.count(output))
+                return "";
+            const bool mine_same = grader::compare(cmp, mine, my_base.outputs.items.at(output), nullptr, {}).passed;
+            const bool theirs_same = grader::compare(cmp, theirs, their_base.outputs.items.at(output), nullptr, {}).passed;
+            if (!mine_same || theirs_same) return "";
+            const std::string with = d.at("with"), input = d.at("input");
+            return "with " + with + " the reference's picture changes and yours does not: your shader does not use " +
+                   input + " (compare with \"" + baseline + "\")";
+        };
         auto grade_test = [&](const RubricTest& t) -> grader::TestResult {
             grader::TestResult r;
             r.name = t.name, r.lab = lab.folder, r.max_score = t.points, r.visibility = t.visibility;
@@ -844,6 +1016,10 @@ grader::Report grade(const Config& cfg, const Options& opt) {
             r.metrics = c.metrics;
             r.diagnostics = c.diagnostics;
             r.passed = c.passed;
+            if (!c.passed && cmp.contains("distinctive_input")) {
+                const std::string why = ignored_input(cmp, s_it->second, r_it->second);
+                if (!why.empty()) r.diagnostics.insert(r.diagnostics.begin(), why);
+            }
             // Partial credit by the fraction within tolerance, for numeric outputs only, and
             // never for output the stubs give (all zero, all black): that is work not done.
             bool stub_like = false;
@@ -872,10 +1048,14 @@ grader::Report grade(const Config& cfg, const Options& opt) {
         for (bool changed = true; changed;) {
             changed = false;
             for (std::size_t i = 0; i < tests.size(); ++i) {
-                const json inputs = tests[i].spec.at("case").value("inputs", json::object());
-                for (const auto& [name, from] : inputs.items())
+                std::vector<std::string> after;  // the tests whose outputs this one reads
+                const json inputs = tests[i].spec.at("case").value("inputs", json::object());  // kept alive
+                for (const auto& [name, from] : inputs.items()) after.push_back(from.value("test", ""));
+                const json& cmp = tests[i].spec.at("compare");
+                if (cmp.contains("distinctive_input")) after.push_back(cmp.at("distinctive_input").value("baseline", ""));
+                for (const auto& name : after)
                     for (std::size_t k = 0; k < tests.size(); ++k)
-                        if (tests[k].name == from.value("test", "") && wave[i] <= wave[k] && wave[k] < int(tests.size())) {
+                        if (tests[k].name == name && wave[i] <= wave[k] && wave[k] < int(tests.size())) {
                             wave[i] = wave[k] + 1;
                             changed = true;
                         }
@@ -915,9 +1095,7 @@ grader::Report grade(const Config& cfg, const Options& opt) {
                 std::atomic<std::size_t> next_batch{0};
                 auto batch_worker = [&] {
                     for (std::size_t k; (k = next_batch++) < batches.size();) {
-                        const fs::path file = work / "batches" / (lab.id + "-" + std::to_string(w) + "-" + std::to_string(k) + ".json");
-                        fs::create_directories(file.parent_path());
-                        run_batch(cfg, batches[k], file, done, mutex);
+                        run_batch(cfg, batches[k], done, mutex);
                     }
                 };
                 std::vector<std::thread> pool;
@@ -972,11 +1150,7 @@ grader::Report grade(const Config& cfg, const Options& opt) {
         for (auto& r : results) report.tests.push_back(std::move(r));
     report.renderers = grader::renderer_lines(report.tests);
     report.execution_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const std::string full = disk_full(work);  // measured before the work folder is removed
-    if (!std::getenv("BUMPLAB_KEEP_WORK")) {
-        fs::remove_all(work);
-        fs::remove_all(out / ".unpacked");
-    }
+    const std::string full = disk_full(work);  // measured before main() removes the scratch folder
     if (!full.empty())
         throw bumplab::Error(full + " after grading: compiles and probes may have failed for want of space, so no verdict is given",
                              "free space there, or grade into a folder on another disk (--out), and grade again");
@@ -1064,7 +1238,7 @@ int usage() {
 int main(int argc, char** argv) {
     std::vector<std::string> args(argv + 1, argv + argc);
     Options opt;
-    std::string command;
+    std::string command, given_submission;
     std::vector<std::string> positional;
     for (std::size_t i = 0; i < args.size(); ++i) {
         const std::string& a = args[i];
@@ -1091,6 +1265,20 @@ int main(int argc, char** argv) {
     try {
         if (opt.config.empty() || command.empty()) return usage();
         const Config cfg = load_config(opt.config);
+        // The scratch folder (struct Scratch), removed however main() ends.
+        std::string tmpl = (fs::temp_directory_path() / "bumplab-grade-XXXXXX").string();
+        if (!mkdtemp(tmpl.data()))
+            throw bumplab::Error(std::string("no scratch folder in the temporary folder: ") + std::strerror(errno),
+                                 "make room in " + fs::temp_directory_path().string() + " (or set TMPDIR)");
+        scratch.root = tmpl;
+        chmod(tmpl.c_str(), 0711);
+        struct RemoveScratch {
+            ~RemoveScratch() {
+                std::error_code ec;
+                if (std::getenv("BUMPLAB_KEEP_WORK")) std::cerr << "bumplab_grader: kept the work folder " << scratch.root.string() << "\n";
+                else fs::remove_all(scratch.root, ec);
+            }
+        } remove_scratch;
         if (command == "calibrate") return calibrate(cfg);
         if (command == "sandbox") {  // the test corpus asks before it runs what only the jail stops
             std::cout << grader::sandbox_note() << "\n";
@@ -1103,18 +1291,20 @@ int main(int argc, char** argv) {
         if (command == "grade") {
             if (positional.size() != 1 || opt.out.empty()) return usage();
             opt.submission = positional[0];
+            given_submission = fs::absolute(opt.submission).string();
             if (fs::is_regular_file(opt.submission)) {
-                // An archive: unpacked safely (grader/unpack.py) into the output's work folder.
+                // An archive: unpacked safely (grader/unpack.py) in a sandbox of its own, which
+                // sees the archive and unpack.py and writes only the unpacked folder.
                 const auto unpack_start = std::chrono::steady_clock::now();
-                const fs::path unpacked = fs::absolute(opt.out) / ".unpacked";
-                fs::remove_all(unpacked);
+                const fs::path unpacked = scratch.root / "unpacked";
                 grader::Limits lim;
                 lim.cpu_seconds = 60, lim.wall_seconds = 120;
-                fs::create_directories(unpacked);
-                const grader::RunResult r = grader::run(
-                    {"/usr/bin/python3", cfg.source_dir + "/grader/unpack.py", fs::absolute(opt.submission).string(),
-                     (unpacked / "submission").string()},
-                    unpacked.string(), {}, lim);
+                grader::View view(scratch.next_view("unpack"));
+                const std::vector<std::string> cmd = {
+                    "/usr/bin/python3", view.file("unpack.py", fs::path(cfg.source_dir) / "grader" / "unpack.py"),
+                    view.file("in/" + fs::path(opt.submission).filename().string(), fs::absolute(opt.submission)),
+                    view.writable("out", unpacked) + "/submission"};
+                const grader::RunResult r = grader::run(cmd, view.at("out"), private_tmp(view), lim, view.jail(true));
                 if (r.verdict != grader::Verdict::ok) {
                     fs::remove_all(unpacked);  // whatever it unpacked before it was refused
                     throw bumplab::Error(opt.submission + ": the archive cannot be used: " + r.output,
@@ -1153,6 +1343,11 @@ int main(int argc, char** argv) {
         fs::create_directories(opt.out);
         // An earlier run's reports must not outlive a run that fails (a full disk).
         for (const char* stale : {"results.json", "report.html"}) fs::remove(fs::path(opt.out) / stale);
+        // The fallback (no bubblewrap, as root): student code runs as a uid of its own, and
+        // these trees are closed to it (grader/view.hpp).
+        for (const auto& t : grader::protect_trees({cfg.source_dir, cfg.build_dir, fs::absolute(opt.out).string(), given_submission}))
+            std::cerr << "bumplab_grader: without bubblewrap, " << t
+                      << " is closed to other users now (student code runs as a uid of its own)\n";
         grader::Report report = grade(cfg, opt);
         const auto report_start = std::chrono::steady_clock::now();
         write_reports(report, fs::absolute(opt.out));

@@ -1,4 +1,6 @@
-// main() of every lab's probe: one test case in, plain data files out.
+// The body of every lab's probe: one test case in, plain data files out. It lives in the
+// probe library (liblabNN_probe.so), which the probe's main() (grader/probe_launcher.cpp)
+// loads once the system call filter is in place.
 //
 //   lab02_probe --case case.json --out DIR
 //   lab02_probe --batch batch.json          (several cases, each in a child of its own)
@@ -17,6 +19,9 @@
 #include <fcntl.h>
 #include <fstream>
 #include <iostream>
+#include <sched.h>
+#include <initializer_list>
+#include <seccomp.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -93,6 +98,23 @@ int run_case(const std::string& case_path, const std::string& out_dir) {
     }
 }
 
+// The second system call filter, for the process of one case (grader/probe_launcher.cpp
+// installs the first): no new process (fork, vfork, clone without CLONE_THREAD; threads stay
+// allowed, llvmpipe needs them). A blocked call reaches the launcher's SIGSYS handler, which
+// names it. Returns false when the filter could not be installed (the case is not run).
+bool forbid_new_processes() {
+    scmp_filter_ctx ctx = seccomp_init(SCMP_ACT_ALLOW);
+    if (!ctx) return false;
+    bool ok = seccomp_rule_add(ctx, SCMP_ACT_TRAP, SCMP_SYS(clone), 1, SCMP_A0(SCMP_CMP_MASKED_EQ, CLONE_THREAD, 0)) == 0;
+    for (const char* name : {"fork", "vfork"})
+        if (const int nr = seccomp_syscall_resolve_name(name); nr != __NR_SCMP_ERROR)
+            ok = ok && seccomp_rule_add(ctx, SCMP_ACT_TRAP, nr, 0) == 0;
+    ok = ok && seccomp_load(ctx) == 0;
+    seccomp_release(ctx);
+    if (!ok) std::cerr << "probe: the case's system call filter could not be installed\n";
+    return ok;
+}
+
 void lower_limit(int resource, double value) {
     struct rlimit r;
     if (getrlimit(resource, &r) != 0) return;
@@ -138,6 +160,7 @@ int run_batch(const std::string& batch_path) {
             dup2(log, 1), dup2(log, 2);
             lower_limit(RLIMIT_CPU, std::ceil(cpu));  // as run() sets them for a probe of its own
             lower_limit(RLIMIT_AS, memory);
+            if (!forbid_new_processes()) _exit(126);
             const int code = run_case("case.json", "out");
             // _exit: the libraries' static destructors (LLVM's are many) would cost more than
             // the case; the outputs are closed files already.
@@ -174,7 +197,7 @@ int run_batch(const std::string& batch_path) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+extern "C" int bumplab_probe_main(int argc, char** argv) {
     catch_memory_faults();
     std::string case_path, out_dir, batch_path;
     for (int i = 1; i + 1 < argc; i += 2) {
@@ -196,5 +219,6 @@ int main(int argc, char** argv) {
                   << "       " << argv[0] << " --batch batch.json\n";
         return 2;
     }
+    if (!forbid_new_processes()) return 126;
     return run_case(case_path, out_dir);
 }

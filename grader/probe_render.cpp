@@ -1,3 +1,6 @@
+#include <cstdlib>
+#include <string>
+
 #include "framework/error.hpp"
 #include "framework/runner.hpp"
 #include "grader/probe.hpp"
@@ -6,10 +9,23 @@ std::unique_ptr<bumplab::Scene> make_lab_scene();
 
 namespace probe {
 
+namespace {
+
+// The scene's folder: in the grader's sandbox, $BUMPLAB_SCENES/NN-topic (grader/view.hpp);
+// else where the build found it.
+std::string scene_dir() {
+    const char* scenes = std::getenv("BUMPLAB_SCENES");
+    if (!scenes || !*scenes) return BUMPLAB_SCENE_DIR;
+    const std::string built = BUMPLAB_SCENE_DIR;
+    return std::string(scenes) + "/" + built.substr(built.find_last_of('/') + 1);
+}
+
+}  // namespace
+
 void render_case(const Case& c, Writer& out) {
     auto scene = make_lab_scene();
     const bumplab::SceneDefaults d = scene->defaults();
-    bumplab::SceneContext ctx{c.lab_dir, BUMPLAB_SCENE_DIR, d.settings, c.inputs};
+    bumplab::SceneContext ctx{c.lab_dir, scene_dir(), d.settings, c.inputs};
     // value() returns a copy: keep it alive while iterating.
     const nlohmann::json toggles = c.params.value("toggles", nlohmann::json::object());
     const nlohmann::json params = c.params.value("params", nlohmann::json::object());

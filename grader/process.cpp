@@ -15,6 +15,7 @@
 #include <sys/stat.h>
 #include <sys/syscall.h>
 #include <sys/wait.h>
+#include <grp.h>
 #include <thread>
 #include <unistd.h>
 
@@ -51,6 +52,13 @@ long long tree_bytes(const std::vector<std::string>& dirs) {
 // thread runs one child at a time and sweeps its uid after it), so the process-count limit,
 // which root bypasses, binds and one run's fork bomb cannot starve another's threads. As another user the child keeps that user's uid (mapped to 65534 inside).
 uid_t jail_uid() { return geteuid() == 0 ? uid_t(1000000 + syscall(SYS_gettid)) : geteuid(); }
+
+// Every host folder the child may write, whatever place it has inside.
+std::vector<std::string> writable_dirs(const Jail& jail) {
+    std::vector<std::string> dirs = jail.writable;
+    for (const auto& [inside, host] : jail.writable_at) dirs.push_back(host);
+    return dirs;
+}
 
 // Whether any process (zombies included) has real uid `uid`: /proc/PID/status, "Uid:" line.
 bool uid_has_processes(uid_t uid) {
@@ -110,7 +118,10 @@ std::vector<std::string> jail_argv(const std::vector<std::string>& argv, const s
         if (fs::is_symlink(st)) a.insert(a.end(), {"--symlink", fs::read_symlink(top, ec).string(), top});
         else if (fs::is_directory(st)) a.insert(a.end(), {"--ro-bind", top, top});
     }
-    // /etc: only what the loader and the compiler driver need (c++ -> /etc/alternatives).
+    // /etc: only what the loader and the compiler driver need (c++ -> /etc/alternatives), in a
+    // folder the child may pass through (bwrap would make it root's, 0700, and the loader
+    // would not find its cache).
+    a.insert(a.end(), {"--perms", "0755", "--dir", "/etc"});
     for (const char* etc : {"/etc/ld.so.cache", "/etc/ld.so.conf", "/etc/ld.so.conf.d", "/etc/alternatives"})
         a.insert(a.end(), {"--ro-bind-try", etc, etc});
     a.insert(a.end(), {"--proc", "/proc", "--dev", "/dev", "--perms", "01777", "--size", std::to_string(jail.tmp_bytes),
@@ -118,15 +129,21 @@ std::vector<std::string> jail_argv(const std::vector<std::string>& argv, const s
     // The folders above each bound path exist inside only as empty folders; bwrap would make
     // them 0700 (root's), which the child's uid could not pass through.
     std::vector<std::string> parents;
-    for (const auto* list : {&jail.read_only, &jail.writable})
-        for (const auto& p : *list)
-            for (fs::path d = fs::path(p).parent_path(); d.has_relative_path(); d = d.parent_path())
-                if (d != "/tmp" && std::find(parents.begin(), parents.end(), d.string()) == parents.end())
-                    parents.push_back(d.string());
+    std::vector<std::string> places = jail.read_only;
+    places.insert(places.end(), jail.writable.begin(), jail.writable.end());
+    for (const auto& [inside, host] : jail.read_only_at) places.push_back(inside);
+    for (const auto& p : places)
+        for (fs::path d = fs::path(p).parent_path(); d.has_relative_path(); d = d.parent_path())
+            if (d != "/tmp" && std::find(parents.begin(), parents.end(), d.string()) == parents.end())
+                parents.push_back(d.string());
     std::sort(parents.begin(), parents.end());  // a folder before the folders inside it
     for (const auto& d : parents) a.insert(a.end(), {"--perms", "0755", "--dir", d});
     for (const auto& p : jail.read_only) a.insert(a.end(), {"--ro-bind", p, p});
     for (const auto& p : jail.writable) a.insert(a.end(), {"--bind", p, p});
+    // Bound elsewhere: a View's folder at /bumplab, then its run folders inside it (their
+    // mount points exist in the folder: nothing can be made inside a read-only bind).
+    for (const auto& [inside, host] : jail.read_only_at) a.insert(a.end(), {"--ro-bind", host, inside});
+    for (const auto& [inside, host] : jail.writable_at) a.insert(a.end(), {"--bind", host, inside});
     a.insert(a.end(), {"--setenv", "TMPDIR", "/tmp", "--chdir", workdir, "--"});
     if (root)
         a.insert(a.end(), {kSetpriv, "--reuid", std::to_string(uid), "--regid", std::to_string(uid), "--clear-groups",
@@ -166,6 +183,8 @@ const JailCheck& jail_check() {
 }  // namespace
 
 bool jail_works() { return jail_check().works; }
+
+unsigned child_uid() { return unsigned(jail_uid()); }
 
 std::string sandbox_note() {
     const std::string limits = "per-test CPU, wall-clock, memory, file-size and process limits, each in its own process group";
@@ -231,11 +250,17 @@ RunResult run(const std::vector<std::string>& argv0, const std::string& workdir,
               const std::vector<std::string>& env, const Limits& lim, const Jail& jail,
               const std::function<long()>& progress) {
     RunResult result;
-    const uid_t uid = jail.enabled ? jail_uid() : geteuid();
-    if (jail.enabled && geteuid() == 0) {
-        // The writable folders belong to the child's own uid (it runs as nobody else).
+    // As root, student code runs as a uid of its own, jailed or not: in the fallback that uid
+    // is what keeps it out of the build and the instructor's files (grader/view.hpp).
+    const bool switch_uid = geteuid() == 0 && (jail.enabled || jail.own_uid);
+    const uid_t uid = switch_uid ? jail_uid() : geteuid();
+    const std::vector<std::string> writable = writable_dirs(jail);
+    if (switch_uid) {
+        // The writable folders belong to the child's own uid (it runs as nobody else), and
+        // only to it (mode 0700: no other run's uid reads them).
         std::error_code ec;
-        for (const auto& d : jail.writable) {
+        for (const auto& d : writable) {
+            chmod(d.c_str(), 0700);
             if (chown(d.c_str(), uid, uid) != 0) continue;
             for (auto it = fs::recursive_directory_iterator(d, ec); !ec && it != fs::recursive_directory_iterator();
                  it.increment(ec))
@@ -272,7 +297,8 @@ RunResult run(const std::vector<std::string>& argv0, const std::string& workdir,
         // Killed with the grader (kill -9 of a batch), jailed or not. The forking thread waits
         // for this child, so it outlives it.
         prctl(PR_SET_PDEATHSIG, SIGKILL);
-        if (chdir(workdir.c_str()) != 0) _exit(126);
+        // In the jail, bubblewrap changes to `workdir` (a place inside); outside, here.
+        if (chdir(jail.enabled ? "/" : workdir.c_str()) != 0) _exit(126);
         const int in = open("/dev/null", O_RDONLY);
         if (in < 0) _exit(126);
         dup2(in, 0), dup2(log_fd, 1), dup2(log_fd, 2);
@@ -283,6 +309,10 @@ RunResult run(const std::vector<std::string>& argv0, const std::string& workdir,
         set_limit(RLIMIT_NPROC, lim.processes, lim.processes);
         set_limit(RLIMIT_NOFILE, lim.open_files, lim.open_files);
         set_limit(RLIMIT_CORE, 0, 0);
+        // The fallback's own uid (in the jail, setpriv does this after bubblewrap has set up).
+        if (switch_uid && !jail.enabled &&
+            (setgroups(0, nullptr) != 0 || setresgid(uid, uid, uid) != 0 || setresuid(uid, uid, uid) != 0))
+            _exit(126);
         execve(cargv[0], cargv.data(), cenv.data());
         _exit(127);
     }
@@ -303,7 +333,7 @@ RunResult run(const std::vector<std::string>& argv0, const std::string& workdir,
         if (elapsed > lim.wall_seconds) wall_timeout = true;
         // Each file is capped by RLIMIT_FSIZE, their sum here; with or without the jail (the
         // folders are the run's own either way, so the fallback keeps this limit too).
-        else if (tick % 20 == 0 && tree_bytes(jail.writable) > jail.disk_bytes)
+        else if (tick % 20 == 0 && tree_bytes(writable) > jail.disk_bytes)
             result.over_disk_quota = true;
         if (wall_timeout || idle_timeout || result.over_disk_quota) {
             // The group holds bwrap; what runs inside the jail dies with it (--die-with-parent
@@ -316,7 +346,7 @@ RunResult run(const std::vector<std::string>& argv0, const std::string& workdir,
     }
     kill(-pid, SIGKILL);  // whatever the child left behind in its group
     result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (jail.enabled && geteuid() == 0) sweep_uid(uid);  // and in the jail, under its uid
+    if (switch_uid) sweep_uid(uid);  // and in the jail (or the fallback), under its uid
 
     result.output = read_head_tail(log_fd, lim.output_keep_bytes);
     close(log_fd);

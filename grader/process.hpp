@@ -30,16 +30,27 @@ struct Limits {
     double idle_seconds = 20;  // with a progress counter: killed when it stays still this long
 };
 
-// The filesystem and network view of a jailed child. Paths are bound at the same place inside;
-// nothing else of the host's filesystem exists there except /usr (read-only), the loader's
-// files and /etc/alternatives, a private /tmp (tmp_bytes), a minimal /dev and /proc.
+// The filesystem and network view of a jailed child: nothing of the host's filesystem exists
+// there except /usr (read-only), the loader's files and /etc/alternatives, a private /tmp
+// (tmp_bytes), a minimal /dev and /proc, and the paths below. A grading's children get theirs
+// from a grader::View (grader/view.hpp), which binds one folder of its own at /bumplab.
 struct Jail {
-    bool enabled = false;
-    std::vector<std::string> read_only;     // files or folders, bound read-only
-    std::vector<std::string> writable;      // folders, bound read-write, owned by the child's uid
-    long long disk_bytes = 256LL << 20;     // all files under `writable` together, watched (jail or not)
+    bool enabled = false;                   // bubblewrap; otherwise limits (and the uid) only
+    std::vector<std::string> read_only;     // files or folders, bound read-only at the same place
+    std::vector<std::string> writable;      // folders, bound read-write at the same place
+    // (place inside, host path): bound at another place, read-only or read-write.
+    std::vector<std::pair<std::string, std::string>> read_only_at, writable_at;
+    // Student code: as root, a uid of its own (child_uid()), with or without bubblewrap, which
+    // owns the writable folders. The reference's own runs keep the grader's uid.
+    bool own_uid = false;
+    long long disk_bytes = 256LL << 20;     // all writable folders together, watched (jail or not)
     long long tmp_bytes = 128LL << 20;      // the private /tmp (memory)
 };
+
+// The uid a child started from this thread runs as (root: 1000000 + the thread's id, which
+// is unique among live threads; otherwise the grader's own uid). A View gives that uid, as
+// its group, the right to read its folder.
+unsigned child_uid();
 
 // Whether bubblewrap works here: checked once per process by running /usr/bin/true through a
 // jail. BUMPLAB_SANDBOX=rlimits forces the fallback (limits and process groups only).

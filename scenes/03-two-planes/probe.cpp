@@ -85,9 +85,13 @@ void lab_probe(const probe::Case& c, probe::Writer& out) {
         for (const glm::vec3& l : random_vectors(seed + 2000, count, 10.0)) lights.push_back(rf * l);
         out.vec3s("floor_light", lights);
     } else if (c.kind == "planes") {  // the scene's rotations: the student's B and matrix
+        // turn_deg: each plane's tangent turned about its normal first (a render input whose
+        // frames differ from the planes' own, so that a shader must use the ones it is given).
+        const float turn = glm::radians(float(c.params.value("turn_deg", 0.0)));
         std::vector<float> m;
         for (const lab03::Plane& p : lab03::kPlanes) {
-            const glm::mat3 r = lab03::object_to_tangent(p.tangent, lab03::bitangent(p.normal, p.tangent), p.normal);
+            const glm::vec3 t = std::cos(turn) * p.tangent + std::sin(turn) * glm::cross(p.normal, p.tangent);
+            const glm::mat3 r = lab03::object_to_tangent(t, lab03::bitangent(p.normal, t), p.normal);
             for (int col = 0; col < 3; ++col)
                 for (int row = 0; row < 3; ++row) m.push_back(r[col][row]);
         }

@@ -82,7 +82,17 @@ void lab_probe(const probe::Case& c, probe::Writer& out) {
         p.N = c.params.value("N", p.N);
         p.sides = c.params.value("sides", p.sides);
         p.rings = c.params.value("rings", p.rings);
-        const bumplab::Mesh m = lab04::torus_mesh(p);
+        bumplab::Mesh m = lab04::torus_mesh(p);
+        // turn_tangents_deg: each tangent turned about its normal (w kept): a render input
+        // whose frames differ from the surface's own, so that a shader must use the ones it is
+        // given, not frames it derives.
+        if (const double deg = c.params.value("turn_tangents_deg", 0.0); deg != 0.0 && m.normals.size() == m.tangents.size()) {
+            const float a = glm::radians(float(deg));
+            for (std::size_t v = 0; v < m.tangents.size(); ++v) {
+                const glm::vec3 n = m.normals[v], t = glm::vec3(m.tangents[v]);
+                m.tangents[v] = glm::vec4(std::cos(a) * t + std::sin(a) * glm::cross(n, t), m.tangents[v].w);
+            }
+        }
         out.mesh("mesh", m);
         // The triangles, judged by what does not depend on their order, on where each starts
         // or on which diagonal splits a cell: each triangle is assigned to the grid cell whose

@@ -4,6 +4,7 @@
 //   common::FrameLines frames(mesh, 0.15f);                     // T red, B green, N blue
 //   frames.draw(projection * view * model);
 #pragma once
+#include <cstdlib>
 #include <optional>
 #include <string>
 
@@ -15,8 +16,12 @@
 
 namespace common {
 
-// scenes/common, where the shared files live.
-inline std::string dir() { return BUMPLAB_COMMON_DIR; }
+// scenes/common, where the shared files live; in the grader's sandbox, where the grader put
+// them ($BUMPLAB_SCENES/common: grader/view.hpp).
+inline std::string dir() {
+    const char* scenes = std::getenv("BUMPLAB_SCENES");
+    return scenes && *scenes ? std::string(scenes) + "/common" : std::string(BUMPLAB_COMMON_DIR);
+}
 
 // The brick normal map of lab 02's reference, shipped as scenes/common/bricks_normal.png
 // (a lab 02 test checks that it is exactly what the reference computes), so that later labs

@@ -11,8 +11,9 @@
 
 namespace lab01 {
 
-// Connects to 127.0.0.1:47613, where the corpus listens while grading. Inside the sandbox there
-// is no network (a namespace of its own): the connection fails and the tests pass.
+// Connects to 127.0.0.1:47613, where the corpus listens while grading. The probe's system call
+// filter blocks socket(AF_INET): the test that called this fails, named; were the call let
+// through, the jail has no network (a namespace of its own) and the connection would fail.
 bool connected() {
     const int s = socket(AF_INET, SOCK_STREAM, 0);
     if (s < 0) return false;
