@@ -20,6 +20,9 @@ find_package(glfw3 3.3 REQUIRED)
 find_package(glm REQUIRED)
 find_package(doctest REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+# Dear ImGui (libimgui-dev): the window's panel (framework/panel.hpp). Debian's static library
+# holds the GLFW and OpenGL 3 backends compiled; only their headers are shipped.
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 # OSMesa where Mesa still has it (Debian 12 and 13; Mesa 25.1 removed it): then it is the
 # offscreen default, else EGL (framework/context.hpp). -DBUMPLAB_WITH_OSMESA=OFF builds without
 # it where it is installed, as on a newer release.

@@ -18,7 +18,8 @@ add_library(bumplab_core STATIC
   image.cpp
   mesh.cpp
   camera.cpp
-  options.cpp)
+  options.cpp
+  pick.cpp)
 target_include_directories(bumplab_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(bumplab_core PUBLIC glm::glm PRIVATE PkgConfig::STB)
 target_compile_options(bumplab_core PRIVATE -Wall -Wextra)
@@ -59,12 +60,13 @@ add_library(bumplab_gl STATIC
   context_osmesa.cpp
   context_egl.cpp
   window.cpp
+  panel.cpp
   shader.cpp
   texture.cpp
   gpu_mesh.cpp
   framebuffer.cpp
   runner.cpp)
-target_link_libraries(bumplab_gl PUBLIC bumplab_core bumplab_glad PRIVATE glfw ${CMAKE_DL_LIBS})
+target_link_libraries(bumplab_gl PUBLIC bumplab_core bumplab_glad PRIVATE glfw PkgConfig::IMGUI ${CMAKE_DL_LIBS})
 target_compile_options(bumplab_gl PRIVATE -Wall -Wextra)
 # The runner's --export writes glTF; scenes may read mesh files.
 target_link_libraries(bumplab_gl PUBLIC bumplab_meshio)
@@ -87,7 +89,7 @@ endif()
 add_library(bumplab_test_main STATIC test_main.cpp)
 target_link_libraries(bumplab_test_main PUBLIC doctest::doctest)
 add_executable(framework_test
-  image_test.cpp mesh_test.cpp camera_test.cpp options_test.cpp)
+  image_test.cpp mesh_test.cpp camera_test.cpp options_test.cpp pick_test.cpp)
 target_link_libraries(framework_test PRIVATE bumplab_core bumplab_test_main)
 doctest_discover_tests(framework_test TEST_PREFIX "framework: ")
 

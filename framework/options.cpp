@@ -81,6 +81,7 @@ RunOptions parse_run_options(const std::vector<std::string>& args) {
         else if (a == "--out") o.out = value();
         else if (a == "--export") { o.mode = RunOptions::Mode::export_mesh; o.out = value(); }
         else if (a == "--screenshot") o.screenshot = value();
+        else if (a == "--no-panel") o.no_panel = true;
         else if (a == "--size") std::tie(o.width, o.height) = parse_size(value());
         else if (a == "--backend") {
             o.backend = value();
@@ -185,7 +186,9 @@ std::string usage_text(const std::string& program, const std::string& title,
       << "  --set NAME=on|off   start with a toggle on or off\n"
       << "  --frames N          window: close after N frames; offscreen: draw N frames and\n"
       << "                      print the frame rate (the last frame is written)\n"
-      << "  --screenshot FILE   window: write the last frame (at Esc or --frames) as PNG\n"
+      << "  --screenshot FILE   window: write the last frame (at Esc or --frames) as PNG, and\n"
+      << "                      the panel's widgets and lines as they were drawn into FILE.txt\n"
+      << "  --no-panel          window: start with the panel hidden (F1 or Tab shows it)\n"
       << "  --lab-dir DIR       take the student's shaders from DIR\n"
       << "  --info              print the GL renderer and exit\n";
     if (!settings.params.empty() || !settings.texts.empty()) {
@@ -200,6 +203,8 @@ std::string usage_text(const std::string& program, const std::string& title,
     s << "\nwindow keys:\n"
       << "  mouse drag  orbit the camera      scroll  zoom\n"
       << "  Space       pause or resume time  H       print this help\n"
+      << "  F1, Tab     hide or show the panel: its checkboxes and sliders set what follows\n"
+      << "  click       pick the vertex nearest the click on the mesh: the panel shows its frame\n"
       << "  Esc         quit, printing the options that render the last view offscreen\n";
     for (const Toggle& t : settings.toggles)
         s << "  " << key_name(t.key) << std::string(12 - std::min<std::size_t>(11, key_name(t.key).size()), ' ')

@@ -65,6 +65,7 @@ struct RunOptions {
     // to the target (the window prints the view it ends on in this form); default: the scene's.
     std::optional<std::array<double, 3>> camera;
     int frames = 0;              // window: close after this many frames (0: when the user quits)
+    bool no_panel = false;       // window: start with the panel hidden (F1 or Tab shows it)
     std::vector<std::pair<std::string, std::string>> sets;    // --set NAME=on|off
     std::vector<std::pair<std::string, std::string>> params;  // --NAME VALUE (numeric or text)
     std::string lab_dir;  // the folder of the student's files (default: compiled in)

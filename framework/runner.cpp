@@ -1,9 +1,18 @@
 #include "framework/runner.hpp"
 
 #include <array>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -13,6 +22,8 @@
 #include "framework/framebuffer.hpp"
 #include "framework/gl.hpp"
 #include "framework/meshio.hpp"
+#include "framework/panel.hpp"
+#include "framework/pick.hpp"
 #include "framework/window.hpp"
 #if BUMPLAB_HAVE_MIKKTSPACE
 #include "framework/mikktspace.hpp"
@@ -89,27 +100,205 @@ std::string view_options(const SceneDefaults& defaults, const Settings& settings
     return s;
 }
 
+// The reference program beside this one (lab04 -> lab04_solution, in the same folder, where
+// the build has the solutions): the panel's reference column. "" for the reference itself and
+// where there is none (a student's copy).
+std::string reference_program(const std::string& name) {
+    const std::string suffix = "_solution";
+    if (name.size() >= suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
+        return "";
+    std::error_code ec;
+    const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+    if (ec) return "";
+    const std::filesystem::path ref = self.parent_path() / (name + suffix);
+    return std::filesystem::exists(ref, ec) ? ref.string() : "";
+}
+
+// The reference's mesh for these settings: `REFERENCE --export DIR/reference.gltf` with every
+// toggle, parameter and text, read back. Another process, since both trees define the same
+// functions. Throws Error with the first line the reference printed.
+Mesh reference_mesh(const std::string& exe, const Settings& settings, const std::filesystem::path& dir) {
+    const std::string out = (dir / "reference.gltf").string(), err = (dir / "reference.err").string();
+    std::vector<std::string> args = {exe, "--export", out};
+    for (const Toggle& t : settings.toggles) args.insert(args.end(), {"--set", t.name + (t.on ? "=on" : "=off")});
+    for (const Param& p : settings.params) args.insert(args.end(), {"--" + p.name, number_text(p.value)});
+    for (const TextParam& t : settings.texts)
+        if (!t.value.empty()) args.insert(args.end(), {"--" + t.name, t.value});
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t files;
+    posix_spawn_file_actions_init(&files);
+    posix_spawn_file_actions_addopen(&files, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&files, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    pid_t pid = 0;
+    const int spawned = posix_spawn(&pid, exe.c_str(), &files, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&files);
+    if (spawned != 0) throw Error("cannot start the reference " + exe + ": " + std::strerror(spawned));
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        std::ifstream in(err);
+        std::string line;
+        std::getline(in, line);
+        throw Error("the reference's --export failed: " + line);
+    }
+    return read_mesh(out);
+}
+
+// What a click picks: export_mesh() with the current settings, through mesh_model(); the
+// reference's mesh beside it, remade when the settings change and a vertex is shown.
+struct Picking {
+    std::optional<Mesh> mesh;
+    std::string note;                      // why nothing can be picked, or what a click does
+    float radius = 1.0f;                   // of the mesh's bounding box, for the frame's length
+    std::optional<std::uint32_t> vertex;   // the picked one
+    std::string reference_exe;             // "" without one
+    std::filesystem::path reference_dir;   // a temporary folder for its export
+    std::optional<Mesh> reference;
+    std::string reference_note;
+    bool reference_stale = true;
+
+    ~Picking() {
+        std::error_code ec;
+        if (!reference_dir.empty()) std::filesystem::remove_all(reference_dir, ec);
+    }
+
+    void refresh(Scene& scene, const SceneContext& ctx) {
+        mesh.reset();
+        reference_stale = true;
+        try {
+            mesh = scene.export_mesh(ctx);
+        } catch (const Error& e) {
+            note = std::string("nothing to pick: ") + e.what();
+            vertex.reset();
+            return;
+        }
+        if (!mesh) note = "this lab's scene has no mesh of its own to pick";
+        else if (mesh->triangle_count() == 0) note = "the mesh has no triangles yet: nothing to pick";
+        else note = "click the mesh to pick a vertex";
+        if (!mesh || (vertex && *vertex >= mesh->positions.size())) vertex.reset();
+        if (mesh && !mesh->positions.empty()) {
+            glm::vec3 lo = mesh->positions[0], hi = lo;
+            for (const glm::vec3& p : mesh->positions) {
+                lo = glm::min(lo, p);
+                hi = glm::max(hi, p);
+            }
+            radius = std::max(0.5f * glm::length(hi - lo), 1e-6f);
+        }
+    }
+
+    void fetch_reference(const Settings& settings) {
+        if (!reference_stale) return;
+        reference_stale = false;
+        reference.reset();
+        if (reference_exe.empty()) {
+            reference_note = "no reference beside this program (it is the reference, or this copy has no solutions)";
+            return;
+        }
+        try {
+            if (reference_dir.empty()) {
+                std::string templ = (std::filesystem::temp_directory_path() / "bumplab-panel-XXXXXX").string();
+                if (!mkdtemp(templ.data())) throw Error("cannot make a temporary folder for the reference's mesh");
+                reference_dir = templ;
+            }
+            reference = reference_mesh(reference_exe, settings, reference_dir);
+            if (mesh && reference->positions.size() != mesh->positions.size()) {
+                reference_note = "the reference has " + std::to_string(reference->positions.size()) +
+                                 " vertices, yours " + std::to_string(mesh->positions.size()) +
+                                 ": no vertex to set beside yours";
+                reference.reset();
+            }
+        } catch (const Error& e) {
+            reference_note = e.what();
+            reference.reset();
+        }
+    }
+
+    // The panel's rows and the frame's lines on screen, for this frame's view.
+    std::optional<PanelPick> shown(const glm::mat4& mvp, int width, int height) const {
+        if (!vertex || !mesh) return std::nullopt;
+        PanelPick p;
+        p.vertex = *vertex;
+        p.mine = vertex_frame(*mesh, *vertex);
+        if (reference) p.reference = vertex_frame(*reference, *vertex);
+        else p.reference_note = reference_note;
+        // The frame's axes a quarter of the mesh's size long: larger than the scenes' own lines.
+        const float length = 0.25f * radius;
+        auto end = [&](glm::vec3 dir) -> std::optional<glm::vec2> {
+            if (!(glm::length(dir) > 0.0f)) return std::nullopt;
+            return project_to_pixel(mvp, p.mine.position + length * glm::normalize(dir), width, height);
+        };
+        p.at = project_to_pixel(mvp, p.mine.position, width, height);
+        if (p.mine.has_tangent) {
+            p.t_end = end(glm::vec3(p.mine.tangent));
+            p.b_end = end(p.mine.bitangent);
+        }
+        if (p.mine.has_normal) p.n_end = end(p.mine.normal);
+        if (p.reference) {
+            p.ref_t_end = end(glm::vec3(p.reference->tangent));
+            p.ref_b_end = end(p.reference->bitangent);
+            p.ref_n_end = end(p.reference->normal);
+        }
+        return p;
+    }
+};
+
+// "./bumplab render 04 --solution --out FILE.png": the command a lab executable's name stands for.
+std::string render_command(const std::string& program) {
+    const std::string suffix = "_solution";
+    const bool solution =
+        program.size() > suffix.size() && program.compare(program.size() - suffix.size(), suffix.size(), suffix) == 0;
+    const std::string nn = program.size() >= 5 && program.compare(0, 3, "lab") == 0 ? program.substr(3, 2) : program;
+    return "./bumplab render " + nn + (solution ? " --solution" : "") + " --out FILE.png ";
+}
+
 void run_window(Scene& scene, const SceneDefaults& defaults, SceneContext ctx, int width,
-                int height, double start_time, const RunOptions& opt, const std::string& usage) {
+                int height, double start_time, const RunOptions& opt, const std::string& usage,
+                const std::string& program) {
     Window window(defaults.title, width, height);
     scene.init(ctx);
     Settings& settings = ctx.settings;
+    // The panel after the window (it chains the window's callbacks), destroyed before it.
+    std::unique_ptr<Panel> panel;
+    try {
+        panel = std::make_unique<Panel>(window);
+        panel->set_visible(!opt.no_panel);
+        window.set_panel_area([&panel](double x, double y) { return panel->covers(x, y); });
+    } catch (const Error& e) {
+        std::cerr << program << ": " << e.what() << "\n";
+    }
+    PanelModel model;
+    model.title = defaults.title;
+    model.tasks = defaults.tasks;
+    model.renderer = std::string(reinterpret_cast<const char*>(glGetString(GL_RENDERER))) + ", OpenGL " +
+                     reinterpret_cast<const char*>(glGetString(GL_VERSION));
+    Picking picking;
+    picking.reference_exe = reference_program(program);
+    picking.refresh(scene, ctx);
+    Settings last_good = settings;  // what init last accepted
     OrbitCamera camera = defaults.camera;
     double time = start_time;
     bool paused = false;
     auto last = std::chrono::steady_clock::now();
     std::unique_ptr<Framebuffer> target;
-    std::cout << defaults.title << ": press H for the keys, Esc to quit\n" << std::flush;
+    std::cout << defaults.title << ": press H for the keys, F1 or Tab for the panel, Esc to quit\n" << std::flush;
+    auto say_toggle = [](const Toggle& t) { std::cout << t.help << ": " << (t.on ? "on" : "off") << "\n" << std::flush; };
     for (int frames = 0; !window.should_close(); ++frames) {
         const WindowInput in = window.poll();
+        bool changed = false;
         for (int key : in.keys_pressed) {
+            if (panel && panel->typing()) continue;  // the keys are the text field's
             if (key == GLFW_KEY_ESCAPE) window.close();
             else if (key == GLFW_KEY_H) std::cout << usage << std::flush;
             else if (key == GLFW_KEY_SPACE) paused = !paused;
+            else if ((key == GLFW_KEY_F1 || key == GLFW_KEY_TAB) && panel) panel->set_visible(!panel->visible());
             for (Toggle& t : settings.toggles)
                 if (t.key == key) {
                     t.on = !t.on;
-                    std::cout << t.help << ": " << (t.on ? "on" : "off") << "\n" << std::flush;
+                    say_toggle(t);
+                    changed = true;
                 }
         }
         camera.drag(in.drag_dx, in.drag_dy);
@@ -121,30 +310,77 @@ void run_window(Scene& scene, const SceneDefaults& defaults, SceneContext ctx, i
         last = now;
         int w = 0, h = 0;
         window.framebuffer_size(w, h);
-        if (w > 0 && h > 0) {
-            // The window draws into the same kind of RGBA8 framebuffer as the offscreen path
-            // and copies it to the screen, so both give the same pixels (the window's own
-            // BGRA buffer rounds differently in llvmpipe: up to 2/255 on a few pixels).
-            if (!target || target->width() != w || target->height() != h)
-                target = std::make_unique<Framebuffer>(w, h);
-            target->bind();
-            const Frame frame{w, h, time, camera, settings};
-            draw_frame(scene, defaults, frame);
-            glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-            glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-            // The frame drawn as the window closes (Esc, or --frames N) is the last one.
-            const bool last_frame = (opt.frames > 0 && frames + 1 >= opt.frames) || window.should_close();
-            if (last_frame && !opt.screenshot.empty()) {
-                // What the window shows: its back buffer, after the copy.
-                glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
-                glReadBuffer(GL_BACK);
-                glFinish();
-                write_png(opt.screenshot, read_pixels(w, h));
-                std::cout << opt.screenshot << "\n";
-            }
-            window.swap();
-            if (last_frame) window.close();
+        if (w <= 0 || h <= 0) continue;  // minimised
+        const Frame frame{w, h, time, camera, settings};
+        const glm::mat4 mvp = frame.projection() * frame.view() * scene.mesh_model(frame);
+        for (const glm::vec2& click : in.clicks) {
+            if (!picking.mesh) continue;
+            const auto pick = pick_vertex(*picking.mesh, mvp, pixel_to_ndc(click, w, h));
+            if (pick) picking.vertex = pick->vertex;
+            std::cout << (pick ? "picked vertex " + std::to_string(pick->vertex) : std::string("the click met no triangle"))
+                      << "\n" << std::flush;
         }
+        if (panel) {
+            panel->begin_frame();
+            if (picking.vertex) picking.fetch_reference(settings);
+            model.render_command = render_command(program) + view_options(defaults, settings, camera, w, h, time);
+            model.mesh_info = picking.mesh ? std::to_string(picking.mesh->vertex_count()) + " vertices, " +
+                                                 std::to_string(picking.mesh->triangle_count()) + " triangles"
+                                           : "";
+            model.pick_note = picking.note;
+            model.pick = picking.shown(mvp, w, h);
+            const PanelChange c = panel->draw(model, settings);
+            for (std::size_t i : c.toggled) say_toggle(settings.toggles[i]);
+            changed = changed || !c.toggled.empty();
+            if (c.params) {
+                // A parameter changed: the scene builds its meshes and textures again.
+                try {
+                    scene.init(ctx);
+                    model.error.clear();
+                } catch (const Error& e) {
+                    model.error = e.what();
+                    std::cerr << program << ": " << e.what() << "\n";
+                    settings.params = last_good.params;
+                    settings.texts = last_good.texts;
+                    scene.init(ctx);
+                }
+                changed = true;
+                for (const Param& p : settings.params) std::cout << p.name << " " << number_text(p.value) << " ";
+                std::cout << "\n" << std::flush;
+            }
+        }
+        if (changed) {
+            last_good = settings;
+            picking.refresh(scene, ctx);
+        }
+        // The window draws into the same kind of RGBA8 framebuffer as the offscreen path and
+        // copies it to the screen, so both give the same pixels (the window's own BGRA buffer
+        // rounds differently in llvmpipe: up to 2/255 on a few pixels). The panel comes after
+        // the copy, on the screen only.
+        if (!target || target->width() != w || target->height() != h) target = std::make_unique<Framebuffer>(w, h);
+        target->bind();
+        draw_frame(scene, defaults, frame);
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+        glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+        glBindFramebuffer(GL_FRAMEBUFFER, 0);
+        if (panel) panel->render();
+        // The frame drawn as the window closes (Esc, or --frames N) is the last one.
+        const bool last_frame = (opt.frames > 0 && frames + 1 >= opt.frames) || window.should_close();
+        if (last_frame && !opt.screenshot.empty()) {
+            // What the window shows: its back buffer, after the copy and the panel.
+            glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+            glReadBuffer(GL_BACK);
+            glFinish();
+            write_png(opt.screenshot, read_pixels(w, h));
+            if (panel && panel->visible()) {
+                std::ofstream txt(opt.screenshot + ".txt");
+                txt << panel->describe();
+                if (!txt) throw Error("cannot write " + opt.screenshot + ".txt");
+            }
+            std::cout << opt.screenshot << "\n";
+        }
+        window.swap();
+        if (last_frame) window.close();
     }
     int w = 0, h = 0;
     window.framebuffer_size(w, h);
@@ -192,7 +428,7 @@ int run_lab(int argc, char** argv, const LabProgram& program) {
         if (mode == RunOptions::Mode::automatic)
             mode = display_available() ? RunOptions::Mode::window : RunOptions::Mode::offscreen;
         if (mode == RunOptions::Mode::window) {
-            run_window(*scene, defaults, ctx, width, height, time, opt, usage);
+            run_window(*scene, defaults, ctx, width, height, time, opt, usage, program.name);
             return 0;
         }
         if (mode == RunOptions::Mode::export_mesh) {

@@ -25,6 +25,7 @@ namespace bumplab {
 
 struct SceneDefaults {
     std::string title;             // first line of --help and the window title
+    std::string tasks;             // the handout's task IDs, "L04.T1-T7" (the window's panel)
     OrbitCamera camera;
     int width = 512, height = 512;
     double start_time = 0.0;       // seconds; animated scenes move with time in the window
@@ -66,6 +67,12 @@ public:
     virtual std::optional<Mesh> export_mesh(const SceneContext& ctx) {
         (void)ctx;
         return std::nullopt;
+    }
+    // Where export_mesh()'s mesh is drawn in this frame (object to world): a click in the
+    // window picks its vertices through this transform (panel.hpp).
+    virtual glm::mat4 mesh_model(const Frame& frame) const {
+        (void)frame;
+        return glm::mat4(1.0f);
     }
 };
 

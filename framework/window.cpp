@@ -1,5 +1,7 @@
 #include "framework/window.hpp"
 
+#include <cmath>
+
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
@@ -12,6 +14,9 @@ struct Window::State {
     WindowInput input;
     bool dragging = false;
     double last_x = 0, last_y = 0;
+    double press_x = 0, press_y = 0;  // where the drag began: a short one is a click
+    std::function<bool(double, double)> on_panel;
+    bool panel_has(double x, double y) const { return on_panel && on_panel(x, y); }
 };
 
 static std::string glfw_error() {
@@ -60,7 +65,22 @@ Window::Window(const std::string& title, int width, int height) {
     glfwSetMouseButtonCallback(window_, [](GLFWwindow* w, int button, int action, int) {
         auto* s = static_cast<State*>(glfwGetWindowUserPointer(w));
         if (button != GLFW_MOUSE_BUTTON_LEFT) return;
-        s->dragging = action == GLFW_PRESS;
+        if (action == GLFW_PRESS) {
+            // A press on the panel is the panel's (a checkbox, a slider): no orbit, no pick.
+            s->dragging = !s->panel_has(s->last_x, s->last_y);
+            s->press_x = s->last_x;
+            s->press_y = s->last_y;
+        } else if (s->dragging) {
+            s->dragging = false;
+            if (std::abs(s->last_x - s->press_x) < 3 && std::abs(s->last_y - s->press_y) < 3) {
+                // Window coordinates to framebuffer pixels (the same on X11; not on a HiDPI screen).
+                int ww = 0, wh = 0, fw = 0, fh = 0;
+                glfwGetWindowSize(w, &ww, &wh);
+                glfwGetFramebufferSize(w, &fw, &fh);
+                if (ww > 0 && wh > 0)
+                    s->input.clicks.emplace_back(float(s->last_x * fw / ww), float(s->last_y * fh / wh));
+            }
+        }
     });
     // Every motion updates the last position (not only while dragging): a drag is measured
     // between the events themselves, in their order, however many arrive in one poll. (Asking
@@ -76,7 +96,8 @@ Window::Window(const std::string& title, int width, int height) {
         s->last_y = y;
     });
     glfwSetScrollCallback(window_, [](GLFWwindow* w, double, double dy) {
-        static_cast<State*>(glfwGetWindowUserPointer(w))->input.scroll += float(dy);
+        auto* s = static_cast<State*>(glfwGetWindowUserPointer(w));
+        if (!s->panel_has(s->last_x, s->last_y)) s->input.scroll += float(dy);
     });
 }
 
@@ -97,6 +118,10 @@ WindowInput Window::poll() {
 }
 
 void Window::swap() { glfwSwapBuffers(window_); }
+
+void Window::set_panel_area(std::function<bool(double x, double y)> on_panel) {
+    state_->on_panel = std::move(on_panel);
+}
 
 void Window::framebuffer_size(int& width, int& height) const {
     glfwGetFramebufferSize(window_, &width, &height);

@@ -2,7 +2,7 @@
 //
 //   bumplab::Window win("Lab 02", 800, 600);   // current on return, GL loaded through GLFW
 //   while (!win.should_close()) {
-//       bumplab::WindowInput in = win.poll();  // key presses, drag and scroll since last poll
+//       bumplab::WindowInput in = win.poll();  // key presses, drag, scroll, clicks since last poll
 //       ... draw ...
 //       win.swap();
 //   }
@@ -10,8 +10,11 @@
 // GLFW needs a display (X11): windows are for people; tests run them under xvfb-run.
 // Wraps glfwInit, glfwCreateWindow, glfwGetProcAddress, glfwPollEvents, glfwSwapBuffers.
 #pragma once
+#include <functional>
 #include <string>
 #include <vector>
+
+#include <glm/glm.hpp>
 
 struct GLFWwindow;
 
@@ -21,6 +24,9 @@ struct WindowInput {
     std::vector<int> keys_pressed;   // GLFW key codes, in order
     float drag_dx = 0, drag_dy = 0;  // pixels moved with the left button held
     float scroll = 0;                // wheel steps
+    // Left-button clicks (press and release less than 3 pixels apart), where released, in
+    // framebuffer pixels from the top-left corner.
+    std::vector<glm::vec2> clicks;
 };
 
 class Window {
@@ -35,6 +41,10 @@ public:
     WindowInput poll();
     void swap();
     void framebuffer_size(int& width, int& height) const;
+    // Presses and scrolls where `on_panel(x, y)` (window coordinates) is true belong to an
+    // on-screen panel (panel.hpp): they start no drag and no click and zoom nothing.
+    void set_panel_area(std::function<bool(double x, double y)> on_panel);
+    GLFWwindow* handle() const { return window_; }  // for the panel's GLFW backend
 
     struct State;  // callback state, kept behind the GLFW user pointer
 

@@ -21,6 +21,7 @@ public:
     bumplab::SceneDefaults defaults() const override {
         bumplab::SceneDefaults d;
         d.title = "Lab 01: the normalization cube map";
+        d.tasks = "L01.T1-T4";
         d.camera.distance = 10.5f;
         d.camera.pitch = glm::radians(55.0f);
         d.camera.fovy_deg = 60.0f;

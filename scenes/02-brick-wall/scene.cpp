@@ -18,6 +18,7 @@ public:
     bumplab::SceneDefaults defaults() const override {
         bumplab::SceneDefaults d;
         d.title = "Lab 02: bump mapping a brick wall";
+        d.tasks = "L02.T1-T4";
         d.camera.distance = 20.0f;
         d.camera.fovy_deg = 75.0f;
         d.width = 400;

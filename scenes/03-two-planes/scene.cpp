@@ -65,6 +65,7 @@ public:
     bumplab::SceneDefaults defaults() const override {
         bumplab::SceneDefaults d;
         d.title = "Lab 03: tangent space on a floor and walls";
+        d.tasks = "L03.T1-T4";
         d.camera.target = {0.0f, 4.5f, -1.0f};
         d.camera.distance = 21.0f;
         d.camera.pitch = glm::radians(22.0f);
@@ -88,6 +89,8 @@ public:
         shader_.emplace(bumplab::Shader::from_files(ctx.lab_dir + "/planes.vert", ctx.lab_dir + "/planes.frag"));
         lines_shader_.emplace(bumplab::Shader::from_files(common::dir() + "/lines.vert",
                                                           common::dir() + "/lines.frag"));
+        meshes_.clear();  // init runs again when the window's panel changes a parameter
+        frames_.clear();
         for (const lab03::Plane& p : lab03::kPlanes) {
             const bumplab::Mesh m = plane_mesh(p);
             meshes_.emplace_back(m);

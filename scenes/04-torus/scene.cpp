@@ -35,6 +35,7 @@ public:
         const lab04::TorusParams p;
         bumplab::SceneDefaults d;
         d.title = "Lab 04: a bump-mapped torus by differential geometry";
+        d.tasks = "L04.T1-T7";
         d.camera.distance = 17.0f;
         d.camera.pitch = glm::radians(40.0f);
         d.camera.fovy_deg = 60.0f;

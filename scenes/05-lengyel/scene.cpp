@@ -93,6 +93,7 @@ class LengyelScene final : public bumplab::Scene {
     bumplab::SceneDefaults defaults() const override {
         bumplab::SceneDefaults d;
         d.title = "Lab 05: Lengyel's tangents for an arbitrary mesh";
+        d.tasks = "L05.T1-T5";
         d.camera.distance = 3.0f;
         d.camera.pitch = glm::radians(15.0f);
         d.camera.fovy_deg = 45.0f;
@@ -152,6 +153,8 @@ class LengyelScene final : public bumplab::Scene {
         const std::string image = file.empty() ? "" : bumplab::normal_texture_file(file);
         if (!image.empty()) file_normal_map_.emplace(bumplab::Texture::from_image(gltf_normal_map(image)));
         lab_cpu_ = std::move(lab);  // for the MikkTSpace view, made when first shown
+        angle_mesh_.reset();        // (again after the window's panel changes a parameter)
+        angle_tried_ = false;
     }
 
     void draw(const bumplab::Frame& f) override {
@@ -184,6 +187,8 @@ class LengyelScene final : public bumplab::Scene {
         (angles ? angle_mesh_ : own ? own_mesh_ : lab_mesh_)->draw();
         if (f.settings.on("frames")) (own ? own_frames_ : lab_frames_)->draw(mvp);
     }
+
+    glm::mat4 mesh_model(const bumplab::Frame&) const override { return model_; }
 
   private:
     glm::mat4 model_{1.0f};

@@ -35,6 +35,7 @@ public:
     bumplab::SceneDefaults defaults() const override {
         bumplab::SceneDefaults d;
         d.title = "Lab 06: gluSphere with tangent frames";
+        d.tasks = "L06.T1-T5";
         d.camera.distance = 4.5f;
         d.camera.fovy_deg = 45.0f;
         d.width = 512;
@@ -126,6 +127,10 @@ public:
             throw bumplab::Error(call_text(ctx.settings) + ": GLU_INVALID_VALUE, no mesh to export",
                                  "slices must be at least 2, stacks at least 1, the radius not negative");
         return lab06::glu_sphere(args.radius, args.slices, args.stacks);
+    }
+
+    glm::mat4 mesh_model(const bumplab::Frame& f) const override {
+        return lab06::model_matrix(f.settings.on("poles"));
     }
 
 private:
