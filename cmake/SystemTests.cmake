@@ -4,7 +4,9 @@
 #    offscreen render, pixel for pixel (same Mesa: REFERENCES.md measured them identical);
 #  - "window input: keys, drag, scroll, resize, Esc" (lab 04 only: its scene does not move by
 #    itself, so the window's last frame can be rendered again offscreen):
-#    framework/window_input_test.py sends real X input with xdotool (skips without it).
+#    framework/window_input_test.py sends real X input with xdotool (skips without it);
+#  - "window panel: ..." (with lab 04's reference): framework/panel_window_test.py clicks the
+#    panel's checkbox and slider and picks a vertex, with xdotool.
 # They run the reference where solutions/ exists, else the student's code.
 get_property(labs GLOBAL PROPERTY BUMPLAB_LABS)
 foreach(folder ${labs})
@@ -33,6 +35,21 @@ foreach(folder ${labs})
                 --exe $<TARGET_FILE:${exe}> --toggle bump --key b --work ${work}/input)
       set_tests_properties("window input: keys, drag, scroll, resize, Esc" PROPERTIES
         RESOURCE_LOCK xvfb SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS gl)
+      # The panel (framework/panel.hpp) under real X input: the reference's torus (the checks
+      # need a mesh, which the shipped stubs do not make), and lab 05's student window with the
+      # reference beside it where both are built.
+      if(TARGET lab04_solution)
+        set(lab05_args "")
+        if(TARGET lab05 AND TARGET lab05_solution)
+          set(lab05_args --lab05-student $<TARGET_FILE:lab05> --lab05-reference $<TARGET_FILE:lab05_solution>)
+        endif()
+        add_test(NAME "window panel: drawn, checkbox, slider, picked vertex"
+          COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24"
+                  ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/framework/panel_window_test.py
+                  --exe $<TARGET_FILE:lab04_solution> --work ${work}/panel ${lab05_args})
+        set_tests_properties("window panel: drawn, checkbox, slider, picked vertex" PROPERTIES
+          RESOURCE_LOCK xvfb SKIP_RETURN_CODE 77 SKIP_REGULAR_EXPRESSION "bumplab-skip:" TIMEOUT 300 LABELS gl)
+      endif()
     endif()
   endif()
 endforeach()

@@ -68,28 +68,32 @@ std::string vec_text(const float* v, int n) {
 }
 
 std::string angle_text(float degrees) {
-    if (std::isnan(degrees)) return "  (no angle: a zero vector)";
-    char buf[48];
-    std::snprintf(buf, sizeof buf, "  (%.3g deg from the reference)", double(degrees));
+    if (std::isnan(degrees)) return "none (a zero vector)";
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3g deg", double(degrees));
     return buf;
 }
 
 // One frame's rows: position, normal, tangent with w, bitangent, texture coordinate.
-void frame_rows(PanelText& out, const char* who, const VertexFrame& f, const VertexFrame* ref) {
+void frame_rows(PanelText& out, const char* who, const VertexFrame& f) {
     out.text(std::string(who) + ":");
     out.text("  position  " + vec_text(&f.position.x, 3));
-    if (f.has_normal)
-        out.text("  normal    " + vec_text(&f.normal.x, 3) +
-                 (ref ? angle_text(angle_degrees(f.normal, ref->normal)) : ""));
+    if (f.has_normal) out.text("  normal    " + vec_text(&f.normal.x, 3));
     if (f.has_tangent) {
-        out.text("  tangent   " + vec_text(&f.tangent.x, 4) +
-                 (ref ? angle_text(angle_degrees(glm::vec3(f.tangent), glm::vec3(ref->tangent))) : ""));
-        out.text("  bitangent " + vec_text(&f.bitangent.x, 3) +
-                 (ref ? angle_text(angle_degrees(f.bitangent, ref->bitangent)) : ""));
+        out.text("  tangent   " + vec_text(&f.tangent.x, 4));
+        out.text("  bitangent " + vec_text(&f.bitangent.x, 3));
     } else {
         out.text("  (no tangents)");
     }
     if (f.has_texcoord) out.text("  texcoord  " + vec_text(&f.texcoord.x, 2));
+}
+
+// The angles between the student's directions and the reference's.
+void angle_rows(PanelText& out, const VertexFrame& mine, const VertexFrame& ref) {
+    out.text("angles, yours to the reference:");
+    out.text("  normal    " + angle_text(angle_degrees(mine.normal, ref.normal)));
+    out.text("  tangent   " + angle_text(angle_degrees(glm::vec3(mine.tangent), glm::vec3(ref.tangent))));
+    out.text("  bitangent " + angle_text(angle_degrees(mine.bitangent, ref.bitangent)));
 }
 
 ImVec2 im(glm::vec2 v) { return {v.x, v.y}; }
@@ -203,18 +207,6 @@ PanelChange Panel::draw(const PanelModel& model, Settings& settings) {
     }
     if (!model.mesh_info.empty()) out.text("mesh: " + model.mesh_info);
 
-    if (ImGui::CollapsingHeader("picked vertex", ImGuiTreeNodeFlags_DefaultOpen)) {
-        if (model.pick) {
-            const PanelPick& p = *model.pick;
-            out.text("vertex " + std::to_string(p.vertex));
-            frame_rows(out, "yours", p.mine, p.reference ? &*p.reference : nullptr);
-            if (p.reference) frame_rows(out, "reference", *p.reference, nullptr);
-            else if (!p.reference_note.empty()) out.wrapped(p.reference_note);
-            draw_frame_on_screen(p);
-        }
-        if (!model.pick_note.empty()) out.wrapped(model.pick_note);
-    }
-
     if (ImGui::CollapsingHeader("view", ImGuiTreeNodeFlags_DefaultOpen)) {
         char buf[64];
         const float fps = ImGui::GetIO().Framerate;
@@ -224,6 +216,21 @@ PanelChange Panel::draw(const PanelModel& model, Settings& settings) {
         out.wrapped(model.render_command);
         if (ImGui::SmallButton("copy")) ImGui::SetClipboardText(model.render_command.c_str());
         out.item("button", "copy");
+    }
+    if (ImGui::CollapsingHeader("picked vertex", ImGuiTreeNodeFlags_DefaultOpen)) {
+        if (model.pick) {
+            const PanelPick& p = *model.pick;
+            out.text("vertex " + std::to_string(p.vertex));
+            frame_rows(out, "yours", p.mine);
+            if (p.reference) {
+                frame_rows(out, "reference", *p.reference);
+                angle_rows(out, p.mine, *p.reference);
+            } else if (!p.reference_note.empty()) {
+                out.wrapped(p.reference_note);
+            }
+            draw_frame_on_screen(p);
+        }
+        if (!model.pick_note.empty()) out.wrapped(model.pick_note);
     }
     ImGui::PopTextWrapPos();
     const ImVec2 pos = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();

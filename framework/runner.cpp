@@ -281,6 +281,7 @@ void run_window(Scene& scene, const SceneDefaults& defaults, SceneContext ctx, i
     OrbitCamera camera = defaults.camera;
     double time = start_time;
     bool paused = false;
+    int panel_frames = 0;  // frames drawn with the panel since it was last shown
     auto last = std::chrono::steady_clock::now();
     std::unique_ptr<Framebuffer> target;
     std::cout << defaults.title << ": press H for the keys, F1 or Tab for the panel, Esc to quit\n" << std::flush;
@@ -293,7 +294,11 @@ void run_window(Scene& scene, const SceneDefaults& defaults, SceneContext ctx, i
             if (key == GLFW_KEY_ESCAPE) window.close();
             else if (key == GLFW_KEY_H) std::cout << usage << std::flush;
             else if (key == GLFW_KEY_SPACE) paused = !paused;
-            else if ((key == GLFW_KEY_F1 || key == GLFW_KEY_TAB) && panel) panel->set_visible(!panel->visible());
+            else if ((key == GLFW_KEY_F1 || key == GLFW_KEY_TAB) && panel) {
+                panel->set_visible(!panel->visible());
+                panel_frames = 0;
+                if (!panel->visible()) std::cout << "panel hidden (F1 or Tab shows it)\n" << std::flush;
+            }
             for (Toggle& t : settings.toggles)
                 if (t.key == key) {
                     t.on = !t.on;
@@ -363,7 +368,12 @@ void run_window(Scene& scene, const SceneDefaults& defaults, SceneContext ctx, i
         glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
         glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
         glBindFramebuffer(GL_FRAMEBUFFER, 0);
-        if (panel) panel->render();
+        if (panel && panel->visible()) {
+            panel->render();
+            // Dear ImGui sizes a new panel in its first frame and shows it in the second: from
+            // then on it takes clicks where it is drawn.
+            if (++panel_frames == 2) std::cout << "panel shown (F1 or Tab hides it)\n" << std::flush;
+        }
         // The frame drawn as the window closes (Esc, or --frames N) is the last one.
         const bool last_frame = (opt.frames > 0 && frames + 1 >= opt.frames) || window.should_close();
         if (last_frame && !opt.screenshot.empty()) {

@@ -8,7 +8,8 @@ a mouse drag, two scroll steps and a resize of the window, then Esc. The test re
     brings it 10% closer, the window's frames follow the new size;
   - Esc ends the program (status 0) and it prints the options of its last view, which
     rendered offscreen give exactly the pixels of the window's last frame (--screenshot).
-The default view comes from a first run of one frame with no input. The scene must not move
+The panel is hidden (--no-panel: the drag starts where it would be); panel_window_test.py
+drives it. The default view comes from a first run of one frame with no input. The scene must not move
 by itself (lab 04's torus does not; the other labs' lights circle with time).
 
 Exit 77 (ctest's skip) when xdotool is missing: ./bumplab test installs it in the instructors'
@@ -89,7 +90,7 @@ def main():
     size = "%dx%d" % SIZE
 
     # The default view: one frame, no input.
-    r = subprocess.run([args.exe, "--window", "--frames", "1", "--size", size],
+    r = subprocess.run([args.exe, "--window", "--no-panel", "--frames", "1", "--size", size],
                        capture_output=True, text=True, timeout=60)
     if r.returncode != 0:
         fail("the one-frame window failed (%d): %s" % (r.returncode, r.stderr))
@@ -102,7 +103,7 @@ def main():
     shot = os.path.join(args.work, "window.png")
     out_path = os.path.join(args.work, "window.out")
     with open(out_path, "w") as out:
-        proc = subprocess.Popen([args.exe, "--window", "--size", size, "--screenshot", shot],
+        proc = subprocess.Popen([args.exe, "--window", "--no-panel", "--size", size, "--screenshot", shot],
                                 stdout=out, stderr=subprocess.STDOUT)
     try:
         wid = xdotool("search", "--sync", "--onlyvisible", "--pid", proc.pid, timeout=60).split()[0]
