@@ -27,7 +27,6 @@ import base64
 import json
 import os
 import re
-import shutil
 import struct
 import subprocess
 import sys
@@ -35,7 +34,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "tools"))
 from compare_pngs import read_png  # noqa: E402
-from window_input_test import last_view, option, wait_for  # noqa: E402
+from window_input_test import last_view, option, ready, wait_for, xdotool  # noqa: E402 (its messages say 'window input:')
 
 SKIP = 77
 SIZE = "800x600"   # room for the panel (about 280 x 560) beside the torus
@@ -44,13 +43,6 @@ BACKGROUND = (26, 77, 153)  # the scenes' clear colour (0.1, 0.3, 0.6) in 8 bits
 
 def fail(msg):
     sys.exit("panel window: " + msg)
-
-
-def xdotool(*args, timeout=20):
-    r = subprocess.run(["xdotool", *map(str, args)], capture_output=True, text=True, timeout=timeout)
-    if r.returncode != 0:
-        fail("xdotool %s failed (%d): %s" % (" ".join(map(str, args)), r.returncode, r.stderr.strip()))
-    return r.stdout
 
 
 def panel_of(shot):
@@ -218,14 +210,8 @@ def main():
     ap.add_argument("--lab05-student")
     ap.add_argument("--lab05-reference")
     args = ap.parse_args()
-    if not shutil.which("xdotool"):
-        print("bumplab-skip: xdotool is not installed (apt-get install xdotool); ./bumplab test installs it "
-              "where grader/tests exists")
+    if not ready(args.work):
         return SKIP
-    if not os.environ.get("DISPLAY"):
-        fail("no DISPLAY: run it under xvfb-run")
-    shutil.rmtree(args.work, ignore_errors=True)
-    os.makedirs(args.work)
     work, exe, problems = args.work, args.exe, []
 
     # 1. The panel is drawn, in its rectangle only.

@@ -9,11 +9,11 @@ a mouse drag, two scroll steps and a resize of the window, then Esc. The test re
   - Esc ends the program (status 0) and it prints the options of its last view, which
     rendered offscreen give exactly the pixels of the window's last frame (--screenshot).
 The panel is hidden (--no-panel: the drag starts where it would be); panel_window_test.py
-drives it. The default view comes from a first run of one frame with no input. The scene must not move
-by itself (lab 04's torus does not; the other labs' lights circle with time).
+drives it. The default view comes from a first run of one frame with no input. The scene must
+not move by itself (lab 04's torus does not; the other labs' lights circle with time).
 
-Exit 77 (ctest's skip) when xdotool is missing: ./bumplab test installs it in the instructors'
-tree (TEST_PACKAGES); a student's copy need not have it.
+Prints "bumplab-skip: ..." and exits 77 (ctest's skip) when xdotool is missing: ./bumplab test
+installs it in the instructors' tree (TEST_PACKAGES); a student's copy need not have it.
 
 usage: window_input_test.py --exe LAB_EXECUTABLE --toggle NAME --key KEY --work DIR
 """
@@ -72,6 +72,19 @@ def wait_for(path, pattern, proc, seconds=30):
     fail("nothing matched /%s/ within %d s:\n%s" % (pattern, seconds, text))
 
 
+def ready(work):
+    """Whether X input can be sent (else it says why, for ctest's skip), with an empty work folder."""
+    if not shutil.which("xdotool"):
+        print("bumplab-skip: xdotool is not installed (apt-get install xdotool); ./bumplab test installs it "
+              "where grader/tests exists")
+        return False
+    if not os.environ.get("DISPLAY"):
+        fail("no DISPLAY: run it under xvfb-run")
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    return True
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--exe", required=True)
@@ -79,14 +92,8 @@ def main():
     ap.add_argument("--key", required=True, help="its key, as xdotool names it (b)")
     ap.add_argument("--work", required=True)
     args = ap.parse_args()
-    if not shutil.which("xdotool"):
-        print("SKIP: xdotool is not installed (apt-get install xdotool); ./bumplab test installs it "
-              "where grader/tests exists")
+    if not ready(args.work):
         return SKIP
-    if not os.environ.get("DISPLAY"):
-        fail("no DISPLAY: run it under xvfb-run")
-    shutil.rmtree(args.work, ignore_errors=True)
-    os.makedirs(args.work)
     size = "%dx%d" % SIZE
 
     # The default view: one frame, no input.
