@@ -8,11 +8,12 @@ a mouse drag, two scroll steps and a resize of the window, then Esc. The test re
     brings it 10% closer, the window's frames follow the new size;
   - Esc ends the program (status 0) and it prints the options of its last view, which
     rendered offscreen give exactly the pixels of the window's last frame (--screenshot).
-The default view comes from a first run of one frame with no input. The scene must not move
-by itself (lab 04's torus does not; the other labs' lights circle with time).
+The panel is hidden (--no-panel: the drag starts where it would be); panel_window_test.py
+drives it. The default view comes from a first run of one frame with no input. The scene must
+not move by itself (lab 04's torus does not; the other labs' lights circle with time).
 
-Exit 77 (ctest's skip) when xdotool is missing: ./bumplab test installs it in the instructors'
-tree (TEST_PACKAGES); a student's copy need not have it.
+Prints "bumplab-skip: ..." and exits 77 (ctest's skip) when xdotool is missing: ./bumplab test
+installs it in the instructors' tree (TEST_PACKAGES); a student's copy need not have it.
 
 usage: window_input_test.py --exe LAB_EXECUTABLE --toggle NAME --key KEY --work DIR
 """
@@ -71,6 +72,19 @@ def wait_for(path, pattern, proc, seconds=30):
     fail("nothing matched /%s/ within %d s:\n%s" % (pattern, seconds, text))
 
 
+def ready(work):
+    """Whether X input can be sent (else it says why, for ctest's skip), with an empty work folder."""
+    if not shutil.which("xdotool"):
+        print("bumplab-skip: xdotool is not installed (apt-get install xdotool); ./bumplab test installs it "
+              "where grader/tests exists")
+        return False
+    if not os.environ.get("DISPLAY"):
+        fail("no DISPLAY: run it under xvfb-run")
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    return True
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--exe", required=True)
@@ -78,18 +92,12 @@ def main():
     ap.add_argument("--key", required=True, help="its key, as xdotool names it (b)")
     ap.add_argument("--work", required=True)
     args = ap.parse_args()
-    if not shutil.which("xdotool"):
-        print("SKIP: xdotool is not installed (apt-get install xdotool); ./bumplab test installs it "
-              "where grader/tests exists")
+    if not ready(args.work):
         return SKIP
-    if not os.environ.get("DISPLAY"):
-        fail("no DISPLAY: run it under xvfb-run")
-    shutil.rmtree(args.work, ignore_errors=True)
-    os.makedirs(args.work)
     size = "%dx%d" % SIZE
 
     # The default view: one frame, no input.
-    r = subprocess.run([args.exe, "--window", "--frames", "1", "--size", size],
+    r = subprocess.run([args.exe, "--window", "--no-panel", "--frames", "1", "--size", size],
                        capture_output=True, text=True, timeout=60)
     if r.returncode != 0:
         fail("the one-frame window failed (%d): %s" % (r.returncode, r.stderr))
@@ -102,7 +110,7 @@ def main():
     shot = os.path.join(args.work, "window.png")
     out_path = os.path.join(args.work, "window.out")
     with open(out_path, "w") as out:
-        proc = subprocess.Popen([args.exe, "--window", "--size", size, "--screenshot", shot],
+        proc = subprocess.Popen([args.exe, "--window", "--no-panel", "--size", size, "--screenshot", shot],
                                 stdout=out, stderr=subprocess.STDOUT)
     try:
         wid = xdotool("search", "--sync", "--onlyvisible", "--pid", proc.pid, timeout=60).split()[0]
