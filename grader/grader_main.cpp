@@ -219,6 +219,8 @@ std::vector<RubricTest> load_rubric(const Config& cfg, const LabInfo& lab) {
         want(cmp, "compare.", "metric", json::value_t::string, false);
         want(cmp, "compare.", "groups", json::value_t::string, true);
         want(cmp, "compare.", "distinctive_input", json::value_t::object, true);
+        want(cmp, "compare.", "failure_hint", json::value_t::string, true);
+        want(cmp, "compare.", "hint_baseline", json::value_t::string, true);
         if (cmp.contains("distinctive_input"))
             for (const char* key : {"baseline", "input", "with"})
                 want(cmp["distinctive_input"], "compare.distinctive_input.", key, json::value_t::string, false);
@@ -248,6 +250,10 @@ std::vector<RubricTest> load_rubric(const Config& cfg, const LabInfo& lab) {
                                       from["test"].get<std::string>() + "')",
                                   hint);
         const json& cmp = r.spec["compare"];
+        if (cmp.contains("hint_baseline") && !names.count(cmp["hint_baseline"].get<std::string>()))
+            throw RubricError(path.string() + ": test '" + r.name + "': compare.hint_baseline names no test of this rubric ('" +
+                                  cmp["hint_baseline"].get<std::string>() + "')",
+                              hint);
         if (cmp.contains("distinctive_input") && !names.count(cmp["distinctive_input"]["baseline"].get<std::string>()))
             throw RubricError(path.string() + ": test '" + r.name + "': compare.distinctive_input.baseline names no test of this rubric ('" +
                                   cmp["distinctive_input"]["baseline"].get<std::string>() + "')",
@@ -935,6 +941,24 @@ grader::Report grade(const Config& cfg, const Options& opt) {
         // test renders, but with an input under which the reference's picture changes. If the
         // submission's picture did not change while the reference's did, the shader ignores
         // that input: the diagnostic names it. "" when that is not what happened.
+        // Whether the submission passed test `name` (by its outputs, judged again; "" counts
+        // as passed).
+        auto baseline_passed = [&](const std::string& name) {
+            if (name.empty()) return true;
+            const auto t = std::find_if(tests.begin(), tests.end(), [&](const RubricTest& x) { return x.name == name; });
+            if (t == tests.end()) return false;
+            ProbeRun mine, theirs;
+            {
+                std::lock_guard<std::mutex> lock(mutex);
+                const auto s = student_runs.find(name), r = reference_runs.find(name);
+                if (s == student_runs.end() || r == reference_runs.end()) return false;
+                mine = s->second, theirs = r->second;
+            }
+            const json& cmp = t->spec.at("compare");
+            const std::string output = cmp.at("output");
+            if (!mine.ok || !theirs.ok || !mine.outputs.items.count(output) || !theirs.outputs.items.count(output)) return false;
+            return grader::compare(cmp, mine.outputs.items.at(output), theirs.outputs.items.at(output), nullptr, {}).passed;
+        };
         auto ignored_input = [&](const json& cmp, const grader::Output& mine, const grader::Output& theirs) -> std::string {
             const json& d = cmp.at("distinctive_input");
             const std::string baseline = d.at("baseline");
@@ -1016,6 +1040,11 @@ grader::Report grade(const Config& cfg, const Options& opt) {
             r.metrics = c.metrics;
             r.diagnostics = c.diagnostics;
             r.passed = c.passed;
+            // compare.failure_hint: what a failure of this test most likely means, from the
+            // rubric (a render from another eye: the eye position not used), given when the
+            // test named by compare.hint_baseline (the same view from the scene's camera) passed.
+            if (!c.passed && cmp.contains("failure_hint") && baseline_passed(cmp.value("hint_baseline", "")))
+                r.diagnostics.push_back(cmp.at("failure_hint").get<std::string>());
             if (!c.passed && cmp.contains("distinctive_input")) {
                 const std::string why = ignored_input(cmp, s_it->second, r_it->second);
                 if (!why.empty()) r.diagnostics.insert(r.diagnostics.begin(), why);
@@ -1053,6 +1082,7 @@ grader::Report grade(const Config& cfg, const Options& opt) {
                 for (const auto& [name, from] : inputs.items()) after.push_back(from.value("test", ""));
                 const json& cmp = tests[i].spec.at("compare");
                 if (cmp.contains("distinctive_input")) after.push_back(cmp.at("distinctive_input").value("baseline", ""));
+                if (cmp.contains("hint_baseline")) after.push_back(cmp.value("hint_baseline", ""));
                 for (const auto& name : after)
                     for (std::size_t k = 0; k < tests.size(); ++k)
                         if (tests[k].name == name && wave[i] <= wave[k] && wave[k] < int(tests.size())) {

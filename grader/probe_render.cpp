@@ -1,4 +1,5 @@
 #include <cstdlib>
+#include <optional>
 #include <string>
 
 #include "framework/error.hpp"
@@ -41,8 +42,18 @@ void render_case(const Case& c, Writer& out) {
     }
     const auto size = c.params.value("size", std::vector<int>{d.width, d.height});
     const double time = c.params.value("time", d.start_time);
+    // "camera": {"yaw_deg", "pitch_deg", "distance"}: the scene's camera, moved (a render from
+    // another eye, so that a shader must use the eye position it is given).
+    std::optional<bumplab::OrbitCamera> camera;
+    if (c.params.contains("camera")) {
+        const nlohmann::json& cam = c.params.at("camera");
+        camera = d.camera;
+        camera->yaw = glm::radians(float(cam.value("yaw_deg", double(glm::degrees(d.camera.yaw)))));
+        camera->pitch = glm::radians(float(cam.value("pitch_deg", double(glm::degrees(d.camera.pitch)))));
+        camera->distance = float(cam.value("distance", double(d.camera.distance)));
+    }
     bumplab::RendererInfo made_by;
-    out.image("render", bumplab::render_offscreen(*scene, ctx, size.at(0), size.at(1), time, "", std::nullopt, &made_by));
+    out.image("render", bumplab::render_offscreen(*scene, ctx, size.at(0), size.at(1), time, "", camera, &made_by));
     out.renderer(made_by);
 }
 
