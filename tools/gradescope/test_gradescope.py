@@ -9,7 +9,8 @@
    the packages are installed here, so it only checks them; it builds its own build/ and grades
    the reference once (which fills the reference cache and must give full marks).
 3. run_autograder, copied to DIR/autograder/run_autograder as Gradescope copies it, grades with
-   AUTOGRADER_ROOT=DIR/autograder: (a) the reference's files uploaded flat: full marks;
+   AUTOGRADER_ROOT=DIR/autograder and BUMPLAB_SANDBOX=rlimits (the fallback, as Gradescope's
+   container cannot run bubblewrap): (a) the reference's files uploaded flat: full marks;
    (b) a wrong submission of the corpus (01-negative-y-face-flipped) as a zip's folders, with a
    stray README.md: a lower score, its failing tests and diagnostics, README.md named as not used;
    (c) an empty submission, a garbage file, and a broken archive: a valid results.json with a
@@ -304,7 +305,10 @@ def main():
     for name, files, extra_env in cases:
         lay_out(submission, files)
         shutil.rmtree(results, ignore_errors=True)
-        env = dict(os.environ, AUTOGRADER_ROOT=agroot, **extra_env)
+        # Gradescope's container (Docker's default profile) cannot make bubblewrap's
+        # namespaces: grade as there, in the fallback (as root here: a uid of its own per
+        # child, the trees closed to it; docs/grader.md, "Without bubblewrap").
+        env = dict(os.environ, AUTOGRADER_ROOT=agroot, BUMPLAB_SANDBOX="rlimits", **extra_env)
         env.pop("BUMPLAB_KEEP_WORK", None)
         t = time.monotonic()
         status, out, mem = run_measured([os.path.join(agroot, "run_autograder")], agroot, env, f"bumplab-gs-{os.getpid()}-{name}")
