@@ -1040,15 +1040,6 @@ grader::Report grade(const Config& cfg, const Options& opt) {
             r.metrics = c.metrics;
             r.diagnostics = c.diagnostics;
             r.passed = c.passed;
-            // compare.failure_hint: what a failure of this test most likely means, from the
-            // rubric (a render from another eye: the eye position not used), given when the
-            // test named by compare.hint_baseline (the same view from the scene's camera) passed.
-            if (!c.passed && cmp.contains("failure_hint") && baseline_passed(cmp.value("hint_baseline", "")))
-                r.diagnostics.push_back(cmp.at("failure_hint").get<std::string>());
-            if (!c.passed && cmp.contains("distinctive_input")) {
-                const std::string why = ignored_input(cmp, s_it->second, r_it->second);
-                if (!why.empty()) r.diagnostics.insert(r.diagnostics.begin(), why);
-            }
             // Partial credit by the fraction within tolerance, for numeric outputs only, and
             // never for output the stubs give (all zero, all black): that is work not done.
             bool stub_like = false;
@@ -1080,9 +1071,6 @@ grader::Report grade(const Config& cfg, const Options& opt) {
                 std::vector<std::string> after;  // the tests whose outputs this one reads
                 const json inputs = tests[i].spec.at("case").value("inputs", json::object());  // kept alive
                 for (const auto& [name, from] : inputs.items()) after.push_back(from.value("test", ""));
-                const json& cmp = tests[i].spec.at("compare");
-                if (cmp.contains("distinctive_input")) after.push_back(cmp.at("distinctive_input").value("baseline", ""));
-                if (cmp.contains("hint_baseline")) after.push_back(cmp.value("hint_baseline", ""));
                 for (const auto& name : after)
                     for (std::size_t k = 0; k < tests.size(); ++k)
                         if (tests[k].name == name && wave[i] <= wave[k] && wave[k] < int(tests.size())) {
@@ -1153,6 +1141,24 @@ grader::Report grade(const Config& cfg, const Options& opt) {
             for (int j = 1; j < std::min<int>(jobs, int(todo.size())); ++j) pool.emplace_back(worker);
             worker();
             for (auto& th : pool) th.join();
+        }
+        // Diagnostics that compare a test with another (its baseline), made once every wave
+        // has run, so that they add no wave: compare.distinctive_input (the input ignored) and
+        // compare.failure_hint, given when compare.hint_baseline passed.
+        for (std::size_t i = 0; i < tests.size(); ++i) {
+            grader::TestResult& r = results[i];
+            const json& cmp = tests[i].spec.at("compare");
+            if (r.passed || r.verdict != "failed") continue;
+            if (cmp.contains("failure_hint") && baseline_passed(cmp.value("hint_baseline", "")))
+                r.diagnostics.push_back(cmp.at("failure_hint").get<std::string>());
+            if (!cmp.contains("distinctive_input")) continue;
+            const auto s = student_runs.find(tests[i].name), ref_run = reference_runs.find(tests[i].name);
+            const std::string output = cmp.at("output");
+            if (s == student_runs.end() || ref_run == reference_runs.end() || !s->second.outputs.items.count(output) ||
+                !ref_run->second.outputs.items.count(output))
+                continue;
+            const std::string why = ignored_input(cmp, s->second.outputs.items.at(output), ref_run->second.outputs.items.at(output));
+            if (!why.empty()) r.diagnostics.insert(r.diagnostics.begin(), why);
         }
         lab_results[lab_index] = std::move(results);
         timings.add("lab " + lab.id, since(lab_start));
