@@ -151,10 +151,12 @@ else
   echo "(not root: the unreadable-submission check needs setpriv as root; skipped)"
 fi
 
-# 7. The grader on a full disk: its work folder and reports on a 64 KiB tmpfs. The compile
-# cannot write its library; that must not be graded as the student's compile error.
-in_tiny_disk "$WORK/g" "$GRADER" --config "$WORK/config.json" grade "$SRC/solutions" --out "$WORK/g" --labs 01 --jobs 2 >"$WORK/log" 2>&1; rc=$?
-expect "grader, full disk" 1 "the disk holding $WORK/g/.work is full" $rc "$WORK/log"
+# 7. The grader on a full disk: its scratch folder (in TMPDIR) and reports on a 64 KiB tmpfs.
+# The compile cannot write its library; that must not be graded as the student's compile error.
+in_tiny_disk "$WORK/g" env TMPDIR="$WORK/g" "$GRADER" --config "$WORK/config.json" grade "$SRC/solutions" --out "$WORK/g" --labs 01 --jobs 2 >"$WORK/log" 2>&1; rc=$?
+expect "grader, full disk" 1 "the disk holding $WORK/g/bumplab-grade-[A-Za-z0-9]+ is full" $rc "$WORK/log"
+# The same with the build on the same disk as the scratch folder would only fill up later;
+# across disks the views' first copy (the 40 MB precompiled header) meets the full disk.
 checks=$((checks + 1))
 if grep -vx 'results.json\|images' "$WORK/g.ls" | grep -q .; then fail "grader, full disk: left $(tr '\n' ' ' < "$WORK/g.ls")"; else pass "grader, full disk: only results.json (grading failed) left"; fi
 

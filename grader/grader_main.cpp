@@ -1261,6 +1261,17 @@ int calibrate(const Config& cfg) {
     return 0;
 }
 
+// Whether every folder from / down to `dir` lets other users pass (o+x).
+bool passable_by_others(const fs::path& dir) {
+    std::error_code ec;
+    fs::path p = fs::absolute(dir, ec);
+    for (;; p = p.parent_path()) {
+        struct stat st {};
+        if (stat(p.c_str(), &st) != 0 || !(st.st_mode & S_IXOTH)) return false;
+        if (p == p.root_path()) return true;
+    }
+}
+
 int usage() {
     std::cerr << "usage: bumplab_grader --config FILE grade SUBMISSION --out DIR [--labs 01,02]\n"
                  "       bumplab_grader --config FILE check [LAB] [--out DIR]\n"
@@ -1301,8 +1312,18 @@ int main(int argc, char** argv) {
     try {
         if (opt.config.empty() || command.empty()) return usage();
         const Config cfg = load_config(opt.config);
-        // The scratch folder (struct Scratch), removed however main() ends.
-        std::string tmpl = (fs::temp_directory_path() / "bumplab-grade-XXXXXX").string();
+        // The scratch folder (struct Scratch), removed however main() ends. Without the jail,
+        // as root, student code runs as other uids, which must pass through every folder above
+        // it: a private TMPDIR (mode 0700) would shut them out of their own views.
+        fs::path temp = fs::temp_directory_path();
+        if (geteuid() == 0 && !grader::jail_works() && !passable_by_others(temp)) {
+            if (!passable_by_others("/tmp"))
+                throw bumplab::Error(temp.string() + " and /tmp are closed to other users, and without bubblewrap student code runs as a uid of its own",
+                                     "set TMPDIR to a folder every user may pass through (chmod o+x), such as /tmp");
+            std::cerr << "bumplab_grader: " << temp.string() << " is closed to other users; the scratch folder goes into /tmp\n";
+            temp = "/tmp";
+        }
+        std::string tmpl = (temp / "bumplab-grade-XXXXXX").string();
         if (!mkdtemp(tmpl.data()))
             throw bumplab::Error(std::string("no scratch folder in the temporary folder: ") + std::strerror(errno),
                                  "make room in " + fs::temp_directory_path().string() + " (or set TMPDIR)");
@@ -1383,7 +1404,7 @@ int main(int argc, char** argv) {
         // these trees are closed to it (grader/view.hpp).
         for (const auto& t : grader::protect_trees({cfg.source_dir, cfg.build_dir, fs::absolute(opt.out).string(), given_submission}))
             std::cerr << "bumplab_grader: without bubblewrap, " << t
-                      << " is closed to other users now (student code runs as a uid of its own)\n";
+                      << " is closed to other users now: student code runs as a uid of its own\n";
         grader::Report report = grade(cfg, opt);
         const auto report_start = std::chrono::steady_clock::now();
         write_reports(report, fs::absolute(opt.out));

@@ -1,4 +1,5 @@
 #include "grader/process.hpp"
+#include "grader/view.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -255,6 +256,7 @@ RunResult run(const std::vector<std::string>& argv0, const std::string& workdir,
     const bool switch_uid = geteuid() == 0 && (jail.enabled || jail.own_uid);
     const uid_t uid = switch_uid ? jail_uid() : geteuid();
     const std::vector<std::string> writable = writable_dirs(jail);
+    const gid_t student_group = kStudentGroup;  // grader/view.hpp: the trees refuse it
     if (switch_uid) {
         // The writable folders belong to the child's own uid (it runs as nobody else), and
         // only to it (mode 0700: no other run's uid reads them).
@@ -311,7 +313,7 @@ RunResult run(const std::vector<std::string>& argv0, const std::string& workdir,
         set_limit(RLIMIT_CORE, 0, 0);
         // The fallback's own uid (in the jail, setpriv does this after bubblewrap has set up).
         if (switch_uid && !jail.enabled &&
-            (setgroups(0, nullptr) != 0 || setresgid(uid, uid, uid) != 0 || setresuid(uid, uid, uid) != 0))
+            (setgroups(1, &student_group) != 0 || setresgid(uid, uid, uid) != 0 || setresuid(uid, uid, uid) != 0))
             _exit(126);
         execve(cargv[0], cargv.data(), cenv.data());
         _exit(127);

@@ -5,7 +5,10 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <algorithm>
+#include <cstdint>
 #include <sys/stat.h>
+#include <sys/xattr.h>
 #include <unistd.h>
 
 #include "framework/error.hpp"
@@ -66,7 +69,13 @@ std::string View::file(const std::string& place, const fs::path& source) {
             chmod(store.c_str(), 0700);
             const fs::path copy = store / std::to_string(copies.size());
             fs::copy_file(source, copy, fs::copy_options::overwrite_existing, e2);
-            if (e2) throw bumplab::Error(source.string() + ": cannot be given to the child (" + e2.message() + ")");
+            if (e2) {
+                fs::remove(copy, ec);
+                // Nearly always a scratch folder on a small disk (a tmpfs /tmp): said so.
+                throw bumplab::Error("the disk holding " + store.parent_path().string() + " is full, or failing: " +
+                                         source.string() + " could not be copied there (" + e2.message() + ")",
+                                     "free space there, or set TMPDIR to a folder on a disk with room, and grade again");
+            }
             it = copies.insert_or_assign(key, copy).first;
         }
         fs::create_hard_link(it->second, dst, e2);
@@ -121,6 +130,63 @@ Jail View::jail(bool untrusted) const {
     return j;
 }
 
+namespace {
+
+// POSIX ACLs as the kernel stores them (the "system.posix_acl_access" attribute,
+// linux/posix_acl_xattr.h): a version, then (tag, permissions, id) entries sorted by tag and id.
+constexpr std::uint32_t kAclVersion = 2;
+constexpr std::uint16_t kUserObj = 0x01, kUser = 0x02, kGroupObj = 0x04, kGroup = 0x08, kMask = 0x10, kOther = 0x20;
+struct AclEntry {
+    std::uint16_t tag, perm;
+    std::uint32_t id;
+};
+
+// Adds "group kStudentGroup: no rights" to the folder's access ACL (kept: every entry it has).
+// A process in that group is then refused the folder even where "other" may read it: POSIX
+// ACLs check a matching group entry and do not fall through to "other". Returns false where
+// the file system has no ACLs.
+bool deny_student_group(const fs::path& dir, const struct stat& st) {
+    std::vector<AclEntry> acl;
+    std::vector<unsigned char> buf(4096);
+    const ssize_t n = getxattr(dir.c_str(), "system.posix_acl_access", buf.data(), buf.size());
+    if (n >= 4) {
+        for (ssize_t at = 4; at + 8 <= n; at += 8) {
+            AclEntry e;
+            std::memcpy(&e.tag, &buf[std::size_t(at)], 2), std::memcpy(&e.perm, &buf[std::size_t(at) + 2], 2),
+                std::memcpy(&e.id, &buf[std::size_t(at) + 4], 4);
+            acl.push_back(e);
+        }
+    } else {  // none yet: the one the mode stands for
+        acl = {{kUserObj, std::uint16_t((st.st_mode >> 6) & 7), 0xFFFFFFFFu},
+               {kGroupObj, std::uint16_t((st.st_mode >> 3) & 7), 0xFFFFFFFFu},
+               {kOther, std::uint16_t(st.st_mode & 7), 0xFFFFFFFFu}};
+    }
+    for (const AclEntry& e : acl)
+        if (e.tag == kGroup && e.id == kStudentGroup && e.perm == 0) return true;  // there already
+    acl.erase(std::remove_if(acl.begin(), acl.end(), [](const AclEntry& e) { return e.tag == kGroup && e.id == kStudentGroup; }),
+              acl.end());
+    acl.push_back({kGroup, 0, kStudentGroup});
+    // A named entry needs a mask; one that lets the owning group keep what it has.
+    if (std::none_of(acl.begin(), acl.end(), [](const AclEntry& e) { return e.tag == kMask; })) {
+        std::uint16_t mask = 0;
+        for (const AclEntry& e : acl)
+            if (e.tag == kGroupObj || e.tag == kGroup || e.tag == kUser) mask |= e.perm;
+        acl.push_back({kMask, mask, 0xFFFFFFFFu});
+    }
+    std::sort(acl.begin(), acl.end(), [](const AclEntry& a, const AclEntry& b) {
+        return a.tag != b.tag ? a.tag < b.tag : a.id < b.id;
+    });
+    std::vector<unsigned char> out(4 + 8 * acl.size());
+    std::memcpy(out.data(), &kAclVersion, 4);
+    for (std::size_t i = 0; i < acl.size(); ++i) {
+        std::memcpy(&out[4 + 8 * i], &acl[i].tag, 2), std::memcpy(&out[4 + 8 * i + 2], &acl[i].perm, 2),
+            std::memcpy(&out[4 + 8 * i + 4], &acl[i].id, 4);
+    }
+    return setxattr(dir.c_str(), "system.posix_acl_access", out.data(), out.size(), 0) == 0;
+}
+
+}  // namespace
+
 std::vector<std::string> protect_trees(const std::vector<std::string>& trees) {
     std::vector<std::string> changed;
     if (geteuid() != 0 || jail_works()) return changed;
@@ -134,7 +200,11 @@ std::vector<std::string> protect_trees(const std::vector<std::string>& trees) {
             continue;
         struct stat st {};
         if (stat(p.c_str(), &st) != 0 || !S_ISDIR(st.st_mode) || (st.st_mode & S_IRWXO) == 0) continue;
-        if (chmod(p.c_str(), st.st_mode & 07770) == 0) changed.push_back(p.string());
+        // An ACL entry for the student group, which no one else has: the tree stays as open
+        // to everyone else as it was. Only where the file system has no ACLs, the "other"
+        // bits go (and stay gone).
+        if (deny_student_group(p, st)) continue;
+        if (chmod(p.c_str(), st.st_mode & 07770) == 0) changed.push_back(p.string() + " (no ACLs there: closed to all other users)");
     }
     return changed;
 }

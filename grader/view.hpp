@@ -52,11 +52,15 @@ private:
     std::vector<std::pair<std::string, std::string>> writable_;  // (place, host folder)
 };
 
-// Closes `trees` (the repository, the build, the output, the submission) to other users,
-// that is to the fallback's student uids: removes the "other" permission bits of each tree's
-// top folder, which is enough to keep anyone without the owner's or the group's rights out of
-// everything below. Only as root without bubblewrap (the fallback); returns one line per
-// folder it changed, for the report.
+// The group every student process of the fallback belongs to (besides its own uid's), and no
+// one else: 999999, a gid no Debian system hands out.
+constexpr unsigned kStudentGroup = 999999;
+
+// Closes `trees` (the repository, the build, the output, the submission) to the fallback's
+// student processes: an ACL entry on each tree's top folder refuses kStudentGroup any access,
+// which keeps them out of everything below while every other user keeps the access it had.
+// Where a file system has no ACLs, the top folder's "other" bits are removed instead (and stay
+// removed). Only as root without bubblewrap (the fallback); returns what it had to chmod.
 std::vector<std::string> protect_trees(const std::vector<std::string>& trees);
 
 }  // namespace grader

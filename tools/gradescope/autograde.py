@@ -264,6 +264,10 @@ def main():
         out = os.path.join(work, "out")
         tmp = os.path.join(work, "tmp")
         os.makedirs(tmp)
+        # Without bubblewrap (Gradescope's container) student code runs as uids of its own,
+        # which must pass through to the grader's scratch folder in TMPDIR (mkdtemp makes 0700).
+        os.chmod(work, 0o711)
+        os.chmod(tmp, 0o711)
         env = dict(os.environ, TMPDIR=tmp)
         jobs = os.environ.get("BUMPLAB_GS_JOBS") or str(assignment.get("jobs", 1))
         timeout = float(os.environ.get("BUMPLAB_GS_TIMEOUT", "540"))
