@@ -12,6 +12,16 @@ namespace grader {
 
 namespace {
 
+// The output is what the stubs give: said so, and flagged (no partial credit for it).
+void stub_output(Comparison& c, const char* what) {
+    c.diagnostics.push_back(what);
+    c.stub_like = true;
+}
+
+}  // namespace
+
+namespace {
+
 std::string percent(double f) {
     std::ostringstream s;
     s.precision(f > 0.999 && f < 1.0 ? 4 : 3);
@@ -173,7 +183,7 @@ Comparison compare_vectors(const nlohmann::json& spec, const Output& st, const O
     if (nonfinite) c.diagnostics.push_back(std::to_string(nonfinite) + " of " + std::to_string(n) +
                                            " vectors are NaN or infinite (a division by zero?)");
     if (zero > 0.99 * fn) {
-        c.diagnostics.push_back("all vectors are zero: the stub is still in place (the TODO is not done)");
+        stub_output(c, "all vectors are zero: the stub is still in place (the TODO is not done)");
         return c;
     }
     if (zero > 0.01 * fn) c.diagnostics.push_back(std::to_string(zero) + " vectors are zero-length");
@@ -239,7 +249,7 @@ Comparison compare_scalars(const nlohmann::json& spec, const Output& st, const O
     if (c.passed) return c;
     if (st.components == 9 && transposed_matrices(st.data, ref.data, tol)) c.diagnostics.push_back(kTransposed);
     if (nonfinite) c.diagnostics.push_back(std::to_string(nonfinite) + " values are NaN or infinite");
-    if (zero == n) c.diagnostics.push_back("all values are zero: the stub is still in place (the TODO is not done)");
+    if (zero == n) stub_output(c, "all values are zero: the stub is still in place (the TODO is not done)");
     else if (inverted > 0.9 * n) c.diagnostics.push_back("the values are 1 - the reference's: high and low are swapped");
     else {
         // Per component, is it the reference's times a constant (a sign, a missing factor)?
@@ -345,7 +355,7 @@ Comparison compare_texels(const nlohmann::json& spec, const Output& st, const Ou
                                 " of texels differ by exactly 1: the reference rounds as floor(128 + 127 n)");
     if (c.passed) return c;
     if (black > 0.99 * n) {
-        c.diagnostics.push_back("the texture is all black: the stub is still in place (the TODO is not done)");
+        stub_output(c, "the texture is all black: the stub is still in place (the TODO is not done)");
         return c;
     }
     const char* channel[3] = {"red (x)", "green (y)", "blue (z)"};
@@ -649,7 +659,7 @@ Comparison compare_tangents(const nlohmann::json& spec, const Output& st, const 
         c.diagnostics.push_back(std::to_string(nonfinite) + " of " + N + " tangents are NaN or infinite: a degenerate "
                                 "triangle not skipped, or a normalize() of a zero vector");
     if (zero > 0.99 * fn) {
-        c.diagnostics.push_back("all tangents are zero: the stub is still in place (the TODO is not done)");
+        stub_output(c, "all tangents are zero: the stub is still in place (the TODO is not done)");
         return c;
     }
     if (zero > 0) c.diagnostics.push_back(std::to_string(zero) + " of " + N + " tangents are zero vectors");
@@ -851,7 +861,7 @@ Comparison compare_mesh(const nlohmann::json& spec, const Context& ctx) {
         std::size_t zero = 0;
         for (float v : s.positions->data) zero += v == 0.0f;
         if (zero == s.positions->data.size() && size > 0)
-            c.diagnostics.push_back("all positions are zero: the stub is still in place (the TODO is not done)");
+            stub_output(c, "all positions are zero: the stub is still in place (the TODO is not done)");
         if (good < pass * fn) {
             Transform best{};
             double best_f = 0;
@@ -973,7 +983,7 @@ Comparison compare_mesh(const nlohmann::json& spec, const Context& ctx) {
         part(f);
         c.metrics.push_back("triangles: " + std::to_string(same) + " of the reference's " + std::to_string(ref_tris.size()) +
                             " found among your " + std::to_string(sn) + " (same corners, same winding)");
-        if (sn == 0) c.diagnostics.push_back("no triangles: the stub is still in place (the TODO is not done)");
+        if (sn == 0) stub_output(c, "no triangles: the stub is still in place (the TODO is not done)");
         if (reversed > 0.5 * sn)
             c.diagnostics.push_back("winding reversed on " + std::to_string(reversed) + " of " + std::to_string(sn) +
                                     " triangles: clockwise seen from outside, so they are culled as back faces");

@@ -43,6 +43,8 @@ struct Comparison {
     std::vector<std::string> diagnostics;  // the likely mistakes, in a student's words
     bumplab::Image diff;                   // image metric: a heat map of the differences
     double ssim = -1.0;                    // image metric: mean SSIM of the luminance
+    bool stub_like = false;                // the output is what the stubs give (all zero, all
+                                           // black, nothing): work not done, no partial credit
 };
 
 // The other outputs of the same two probe runs, for metrics that read more than one array

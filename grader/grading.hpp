@@ -1,0 +1,326 @@
+// The grader's parts, shared by its files (the command line is grader_main.cpp):
+//   grading_config.cpp   the build's configuration and the rubrics
+//   grading_stage.cpp    the scratch folder, staging a submission and compiling its labs
+//   grading_probes.cpp   probe runs (views, batches, verdicts) and the reference cache
+//   grading_grade.cpp    grading a submission: waves of tests, scoring, the reports
+#pragma once
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <set>
+#include <mutex>
+#include <sstream>
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+#include <sys/stat.h>
+#include <sys/statvfs.h>
+#include <thread>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "framework/error.hpp"
+#include "framework/image.hpp"
+#include "grader/metrics.hpp"
+#include "grader/outputs.hpp"
+#include "grader/process.hpp"
+#include "grader/report.hpp"
+#include "grader/view.hpp"
+
+namespace grader {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// body(0) ... body(n - 1) on up to `threads` threads (this one among them), each index once,
+// taken in order as threads come free. The first exception a body throws is rethrown here once
+// every thread has stopped (the other indexes still run).
+void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& body);
+
+struct LabInfo {
+    std::string folder, id, scene_dir, probe, probe_lib;  // probe_lib: liblabNN_probe.so
+    std::vector<std::string> files, uses;
+};
+
+struct Config {
+    std::string source_dir, build_dir, cxx, core_lib, solution_lib_dir, student_lib_dir, rubric_dir;
+    std::string pch;  // grader/student_pch.hpp as built, with its .gch beside it (empty: none)
+    std::vector<std::string> include_dirs;
+    std::vector<LabInfo> labs;
+};
+
+Config load_config(const std::string& path);
+
+std::string read_file(const fs::path& p);
+
+void write_text(const fs::path& p, const std::string& text);
+
+// The grading's scratch folder, in the system's temporary folder (mode 0711: a student uid
+// of the fallback can reach the folders below that are its own, and list none): the staged
+// submission, the compiles, the probes' views and run folders. Student processes see only
+// their views, and the paths they see name no folder of the instructor's. Made by main(),
+// removed when it ends (kept with BUMPLAB_KEEP_WORK=1, and then named on stderr).
+struct Scratch {
+    fs::path root;
+    std::atomic<long> views{0};
+    fs::path next_view(const std::string& what) { return root / "views" / (what + "-" + std::to_string(views++)); }
+};
+extern Scratch scratch;  // grading_stage.cpp
+
+// Without the jail, /tmp is the machine's, shared by every run: a child gets a temporary
+// folder (and HOME) of its own in the scratch folder instead, writable by it alone. In the
+// jail, /tmp is private already. Returns the variables that say so.
+std::vector<std::string> private_tmp(grader::View& v);
+
+// "" when the file system holding `dir` has room left, else what is wrong with it. Graded on
+// a full disk, a compile or a probe fails for want of space (ENOSPC, or a file it could not
+// finish) and the verdict would blame the student: such a result is refused as a whole.
+std::string disk_full(const fs::path& dir);
+
+// FNV-1a, 64 bits: a stable cache key (not a security measure: the cache is the grader's own).
+std::uint64_t fnv(const std::string& s, std::uint64_t h = 1469598103934665603ull);
+
+std::string hex(std::uint64_t v);
+
+// "L02.T2 normal map of the bricks" -> "L02.T2-normal-map-of-the-bricks"
+std::string slug(const std::string& name);
+
+struct RubricTest {
+    json spec;
+    std::string name, visibility, run_with;
+    double points = 0;
+};
+
+// A rubric that cannot be used: the instructor's file, not the submission. The grader exits
+// 2 for it (a usage error), naming the file, the test and what is wrong.
+struct RubricError : bumplab::InputError {
+    using bumplab::InputError::InputError;
+};
+
+// Reads and checks a lab's rubric (docs/grader.md, "Rubrics"): every key the grader reads is
+// checked here for presence and type, so that a mistake in the file stops grading at once with
+// its place named, instead of turning into a "grader error" for every submission.
+std::vector<RubricTest> load_rubric(const Config& cfg, const LabInfo& lab);
+
+// The tests a student's self-check can run: public, run on the student's code, and needing no
+// other test's outputs (their reference data is shipped in grader/reference).
+bool self_checkable(const RubricTest& t);
+
+struct Stage {
+    std::map<std::string, std::string> compile_error;  // lab folder -> message
+    std::vector<std::string> ignored;
+    std::size_t taken = 0;  // files taken from the submission (0: an empty submission)
+};
+
+// A submission the grader cannot read is refused as a whole: graded, its unreadable files
+// would count as the stubs and the student would get a silent zero.
+[[noreturn]] void unreadable(const fs::path& p, const std::string& why);
+
+fs::path find_labs_root(const fs::path& submission);
+
+// The headers a lab's compile may include, relative to source_dir: the lab's header
+// (scenes/NN-topic/labNN.hpp), those of the labs it uses and the precompiled header's
+// (grader/student_pch.hpp), and what they include, found as the compiler would; nothing else
+// of the repository. framework/tangents.hpp and mikktspace.hpp (the reference's generators,
+// which the student kit leaves out) are not among them: no lab header includes them.
+std::vector<std::string> compile_headers(const Config& cfg, const LabInfo& lab);
+
+Stage stage_and_compile(const Config& cfg, const std::vector<LabInfo>& labs, const fs::path& submission,
+                        const fs::path& work, int jobs);
+
+struct ProbeRun {
+    bool ok = false;
+    std::string verdict, log;
+    grader::ProbeOutputs outputs;
+    fs::path dir;
+};
+
+// Where one grading's time went, written to OUT/timings.json (docs/performance.md): seconds
+// per stage, and how the probes ran.
+struct Timings {
+    std::mutex mutex;
+    std::map<std::string, double> seconds;  // "unpack", "compile", "lab 01", "report", ...
+    int batches = 0, cases_in_batches = 0, cases_alone = 0;
+    void add(const std::string& stage, double s) {
+        std::lock_guard<std::mutex> lock(mutex);
+        seconds[stage] += s;
+    }
+};
+extern Timings timings;  // grading_probes.cpp
+
+double since(std::chrono::steady_clock::time_point t);
+
+// One probe run: a test case of a lab, for a tree (its lab folder and libraries), into `dir`.
+struct ProbeJob {
+    const LabInfo* lab = nullptr;
+    json case_spec;
+    std::string lab_dir;
+    std::vector<std::string> lib_dirs;
+    std::map<std::string, std::string> inputs;
+    fs::path dir;
+    std::vector<std::string> extra_env;
+    bool untrusted = false;  // the submission's code runs in it (not the reference's)
+};
+
+grader::Limits probe_limits(const ProbeJob& job);
+
+// A scene folder's run-time files (shaders, textures), relative to it: not its sources.
+std::vector<std::string> scene_files(const fs::path& dir);
+
+// One probe process (a case, or a batch of one tree's cases) staged in a view of its own
+// (grader/view.hpp): what it sees, and how it is started.
+struct ProbeStage {
+    std::unique_ptr<grader::View> view;
+    std::string probe;             // the probe executable, as the child knows it
+    std::vector<std::string> env;  // its environment (grader::child_environment adds the rest)
+    std::vector<std::string> dirs; // each job's run folder, as the child knows it
+    bool untrusted = false;
+};
+
+// The sandbox of a probe (docs/grader.md, "The sandbox"): /bumplab/probe and, in
+// /bumplab/lib, the probe's library and the lab's code (for each lab it loads, from the first
+// of the job's library folders that has it: the submission's, then the stubs'); its scenes'
+// run-time files in /bumplab/scenes/NN-topic; the lab folder's files in /bumplab/lab; job
+// K's input files in /bumplab/in/K and its run folder, the only one it writes, at
+// /bumplab/run/K. Nothing else of the build, the repository or the output.
+ProbeStage stage_probe(const Config& cfg, const std::vector<ProbeJob>& jobs);
+
+// "your code tried to run a program (execve): not allowed while grading", from the line
+// the probe's system call filter writes (grader/probe_launcher.cpp); "" when there is none.
+std::string blocked_call_verdict(const std::string& log);
+
+// How the probe ended, in the feedback's words, and its outputs read back as untrusted data.
+ProbeRun finish_probe(const ProbeJob& job, const grader::RunResult& r, const grader::Limits& lim);
+
+// BUMPLAB_PROBE_BATCH=0: every case in a probe process of its own, as before batches
+// (the baseline of ./bumplab bench; the verdicts are the same).
+bool probe_batches_enabled();
+
+// Probe runs done ahead, in batches (run_batch), by their folder; a run found here is
+// not run again.
+using Prefetched = std::map<std::string, grader::RunResult>;
+
+ProbeRun run_probe(const Config& cfg, const ProbeJob& job, const Prefetched* done = nullptr);
+
+ProbeRun run_probe(const Config& cfg, const LabInfo& lab, const json& case_spec, const std::string& lab_dir,
+                   const std::vector<std::string>& lib_dirs, const std::map<std::string, std::string>& inputs,
+                   const fs::path& dir, const std::vector<std::string>& extra_env = {});
+
+// Runs `jobs` (one lab, one tree: the same probe, libraries and environment) in one probe
+// process, each case in a child of its own (probe_main.cpp, --batch): the libraries load
+// once instead of once per case, which is most of a probe's start-up. Each case keeps its
+// own CPU, memory and wall-clock limits and its own folder, log and verdict; the batch as a
+// whole runs in one jail that sees what all its cases see and writes only their folders.
+// A case the batch did not finish (the probe process died, or stopped making progress) is
+// not in the result: the caller runs it on its own, as before.
+void run_batch(const Config& cfg, const std::vector<ProbeJob>& jobs, Prefetched& done,
+               std::mutex& mutex);
+
+std::string renderer_identity(const Config& cfg);
+
+// What else makes a lab's reference outputs, besides the solution's files: the probe (the
+// framework and the scene's code are linked into it), the solution libraries it loads (its
+// lab's and those of the labs it uses) and the files its scenes read at run time (shaders,
+// textures), as a hash. A course that edits a scene or the framework gets new references, not
+// a cache entry that the students' renders, made by the new probe, no longer match.
+std::string build_identity(const Config& cfg, const LabInfo& lab);
+
+// The reference outputs of one test: from the shipped data (check), or computed from
+// solutions/ and cached by a hash of the solution files, the probe and its scenes' files, the
+// case and the renderer.
+struct Reference {
+    const Config& cfg;
+    fs::path shipped;  // non-empty: use grader/reference data only
+    fs::path cache;
+
+    // The cache entry of a test's reference run (its key: the renderer, the probe and what it
+    // loads and reads (build_identity), the case, the solution's files and the inputs' bytes).
+    fs::path dir_for(const LabInfo& lab, const RubricTest& t, const std::map<std::string, std::string>& inputs) const {
+        std::string key = renderer_identity(cfg) + build_identity(cfg, lab) + t.spec.at("case").dump();
+        for (const auto& f : lab.files) key += read_file(fs::path(cfg.source_dir) / "solutions" / lab.folder / f);
+        for (const auto& [k, v] : inputs) key += k + read_file(v);
+        return cache / lab.folder / (slug(t.name) + "-" + hex(fnv(key)));
+    }
+
+    // Whether get() would run the reference's probe (no usable cache entry).
+    bool needs_run(const LabInfo& lab, const RubricTest& t, const std::map<std::string, std::string>& inputs) const {
+        return shipped.empty() && !fs::exists(dir_for(lab, t, inputs) / "out" / "manifest.json");
+    }
+
+    // The run get() makes when the cache has no entry: in a private folder, renamed into place.
+    ProbeJob job(const LabInfo& lab, const RubricTest& t, const std::map<std::string, std::string>& inputs) const {
+        const fs::path tmp = dir_for(lab, t, inputs).string() + ".tmp." + std::to_string(::getpid());
+        return ProbeJob{&lab, t.spec.at("case"), cfg.source_dir + "/solutions/" + lab.folder, {cfg.solution_lib_dir}, inputs, tmp, {}};
+    }
+
+    ProbeRun get(const LabInfo& lab, const RubricTest& t, const std::map<std::string, std::string>& inputs,
+                 const Prefetched* done = nullptr) {
+        if (!shipped.empty()) {
+            ProbeRun pr;
+            pr.dir = shipped / lab.folder / slug(t.name);
+            pr.outputs = grader::read_outputs((pr.dir / "out").string());
+            pr.ok = pr.outputs.error.empty();
+            pr.verdict = pr.ok ? "" : "the shipped reference data is missing or broken: " + pr.outputs.error +
+                                           " (regenerate it with ./bumplab reference)";
+            return pr;
+        }
+        const fs::path dir = dir_for(lab, t, inputs);
+        if (fs::exists(dir / "out" / "manifest.json")) {
+            ProbeRun pr;
+            pr.dir = dir;
+            pr.outputs = grader::read_outputs((dir / "out").string());
+            pr.ok = pr.outputs.error.empty();
+            if (pr.ok) return pr;
+        }
+        // Computed in a private folder and renamed into place, so graders running side by side
+        // (a batch, ctest -j) never see half an entry.
+        ProbeRun pr = run_probe(cfg, job(lab, t, inputs), done);
+        const fs::path tmp = pr.dir;
+        if (!pr.ok) {
+            pr.verdict = "the reference itself failed (" + pr.verdict + "): " + pr.log;
+            fs::remove_all(tmp);
+            return pr;
+        }
+        std::error_code ec;
+        fs::rename(tmp, dir, ec);
+        if (ec) fs::remove_all(tmp);  // another grader was first: its entry is the same
+        pr.dir = dir;
+        pr.outputs = grader::read_outputs((dir / "out").string());
+        pr.ok = pr.outputs.error.empty();
+        return pr;
+    }
+};
+
+// --- grading ---------------------------------------------------------------------------------
+
+struct Options {
+    std::string config, submission, out;
+    std::set<std::string> labs;  // empty: all
+    bool public_only = false;
+    int jobs = int(std::max(1u, std::thread::hardware_concurrency()));
+    std::string shipped_reference;
+};
+
+bool selected(const Options& o, const LabInfo& lab);
+
+grader::Report grade(const Config& cfg, const Options& opt);
+
+void write_reports(const grader::Report& report, const fs::path& out);
+
+// Runs every test's reference case from solutions/ and copies the outputs into DIR (the
+// shipped reference data for the students' self-check).
+int make_reference(const Config& cfg, const fs::path& out_dir);
+
+// Measures what the render thresholds must absorb: each render test's reference against the
+// same reference drawn with other llvmpipe thread counts and with softpipe (another
+// rasterizer of the same Mesa), at the test's own pixel tolerance and at zero.
+int calibrate(const Config& cfg);
+
+}  // namespace grader

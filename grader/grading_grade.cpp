@@ -1,0 +1,370 @@
+#include "grader/grading.hpp"
+
+namespace grader {
+
+bool selected(const Options& o, const LabInfo& lab) {
+    return o.labs.empty() || o.labs.count(lab.id) || o.labs.count(lab.folder);
+}
+
+grader::Report grade(const Config& cfg, const Options& opt) {
+    const auto start = std::chrono::steady_clock::now();
+    grader::Report report;
+    report.title = opt.public_only ? std::string("bumplab self-check (public tests)")
+                                   : "bumplab: " + fs::path(opt.submission).filename().string();
+    const fs::path out = fs::absolute(opt.out);
+    const fs::path work = scratch.root;  // the grading's own scratch folder (main() makes it)
+    fs::create_directories(out / "images");
+    std::vector<LabInfo> labs;
+    for (const auto& lab : cfg.labs)
+        if (selected(opt, lab)) labs.push_back(lab);
+    const Stage st = stage_and_compile(cfg, labs, fs::absolute(opt.submission), work, std::max(1, opt.jobs));
+    timings.add("compile", since(start));
+    report.ignored_files = st.ignored;
+    if (st.taken == 0 && !opt.public_only) {
+        const std::string note = "The submission holds none of the files the labs ask for (labs/NN-topic/..., "
+                                 "see the handouts): every lab was graded as the shipped stubs.";
+        report.notes.push_back(note);
+        std::cerr << "bumplab_grader: " << fs::path(opt.submission).string() << ": " << note << "\n";
+    }
+    // BUMPLAB_REFERENCE_CACHE: another cache folder (./bumplab bench times a cold one).
+    const char* cache_env = std::getenv("BUMPLAB_REFERENCE_CACHE");
+    Reference ref{cfg, opt.shipped_reference,
+                  cache_env && *cache_env ? fs::path(cache_env) : fs::path(cfg.build_dir) / "grader" / "reference-cache"};
+    if (opt.shipped_reference.empty()) renderer_identity(cfg);  // once, before the threads start
+    report.notes.push_back(grader::sandbox_note());  // which sandbox: bubblewrap, or limits only
+    // An instructor grading others' code is told on the terminal, not only in the report (a
+    // student's self-check runs the student's own code).
+    if (!opt.public_only && !grader::jail_works())
+        std::cerr << "bumplab_grader: warning: " << grader::sandbox_note()
+                  << " Grade untrusted submissions where bubblewrap works (docs/grader.md, \"The sandbox\").\n";
+
+    std::mutex mutex;  // guards the maps of finished runs below
+    // Labs are graded side by side (up to `jobs` at once, each with its share of the jobs):
+    // a lab's later waves often hold a case or two, and another lab's cases fill the gap.
+    // The compiles are all done, so a lab that uses another's library finds it.
+    const int lab_threads = std::max(1, std::min<int>(std::max(1, opt.jobs), int(labs.size())));
+    const int jobs = std::max(1, std::max(1, opt.jobs) / lab_threads);
+    std::vector<std::vector<grader::TestResult>> lab_results(labs.size());
+    auto grade_lab = [&](std::size_t lab_index) {
+        const LabInfo& lab = labs[lab_index];
+        const auto lab_start = std::chrono::steady_clock::now();
+        std::vector<RubricTest> tests;
+        for (const RubricTest& t : load_rubric(cfg, lab))
+            if (!opt.public_only || self_checkable(t)) tests.push_back(t);
+        std::map<std::string, ProbeRun> student_runs, reference_runs;  // by test name
+        auto publish = [&](std::map<std::string, ProbeRun>& runs, const std::string& name, const ProbeRun& run) {
+            std::lock_guard<std::mutex> lock(mutex);
+            runs[name] = run;
+        };
+        const std::vector<std::string> student_libs = {(work / "lib").string(), cfg.student_lib_dir};
+        // Inputs: another test's output from the reference or from this submission (runs of
+        // earlier waves, read under the lock); `missing` says what is not there.
+        auto gather = [&](const RubricTest& t, std::string& missing) {
+            std::map<std::string, std::string> inputs;
+            const json wanted_inputs = t.spec.at("case").value("inputs", json::object());
+            std::lock_guard<std::mutex> lock(mutex);
+            for (const auto& [name, from] : wanted_inputs.items()) {
+                const std::string test = from.at("test"), output = from.at("output");
+                auto& runs = from.at("from") == "reference" ? reference_runs : student_runs;
+                auto it = runs.find(test);
+                if (it == runs.end() || !it->second.ok || !it->second.outputs.items.count(output)) {
+                    missing = "it needs the output '" + output + "' of \"" + test + "\", which is missing";
+                    break;
+                }
+                const std::string type = it->second.outputs.items.at(output).type;
+                inputs[name] = (it->second.dir / "out" / (output + "." + type)).string();
+            }
+            return inputs;
+        };
+        // The run that is judged: the submission's code, or for a test run "with the
+        // reference", the reference's code on the submission's data.
+        auto student_job = [&](const RubricTest& t, const std::map<std::string, std::string>& inputs) {
+            const fs::path dir = work / "runs" / lab.folder / slug(t.name);
+            if (t.run_with == "reference")
+                return ProbeJob{&lab, t.spec.at("case"), cfg.source_dir + "/solutions/" + lab.folder, {cfg.solution_lib_dir}, inputs, dir, {}};
+            return ProbeJob{&lab, t.spec.at("case"), (work / "labs" / lab.folder).string(), student_libs, inputs, dir, {}, true};
+        };
+        Prefetched done;  // this wave's runs, made ahead in batches
+        // A test with a distinctive input (compare.distinctive_input: {"baseline": TEST,
+        // "input": "u_normalize_cube", "with": "a 2x2 cube map"}) renders what the baseline
+        // test renders, but with an input under which the reference's picture changes. If the
+        // submission's picture did not change while the reference's did, the shader ignores
+        // that input: the diagnostic names it. "" when that is not what happened.
+        // Whether the submission passed test `name` (by its outputs, judged again; "" counts
+        // as passed).
+        auto baseline_passed = [&](const std::string& name) {
+            if (name.empty()) return true;
+            const auto t = std::find_if(tests.begin(), tests.end(), [&](const RubricTest& x) { return x.name == name; });
+            if (t == tests.end()) return false;
+            ProbeRun mine, theirs;
+            {
+                std::lock_guard<std::mutex> lock(mutex);
+                const auto s = student_runs.find(name), r = reference_runs.find(name);
+                if (s == student_runs.end() || r == reference_runs.end()) return false;
+                mine = s->second, theirs = r->second;
+            }
+            const json& cmp = t->spec.at("compare");
+            const std::string output = cmp.at("output");
+            if (!mine.ok || !theirs.ok || !mine.outputs.items.count(output) || !theirs.outputs.items.count(output)) return false;
+            return grader::compare(cmp, mine.outputs.items.at(output), theirs.outputs.items.at(output), nullptr, {}).passed;
+        };
+        auto ignored_input = [&](const json& cmp, const grader::Output& mine, const grader::Output& theirs) -> std::string {
+            const json& d = cmp.at("distinctive_input");
+            const std::string baseline = d.at("baseline");
+            ProbeRun my_base, their_base;
+            {
+                std::lock_guard<std::mutex> lock(mutex);
+                const auto s = student_runs.find(baseline), r = reference_runs.find(baseline);
+                if (s == student_runs.end() || r == reference_runs.end()) return "";
+                my_base = s->second, their_base = r->second;
+            }
+            const std::string output = cmp.at("output");
+            if (!my_base.ok || !their_base.ok || !my_base.outputs.items.count(output) || !their_base.outputs.items.count(output))
+                return "";
+            const bool mine_same = grader::compare(cmp, mine, my_base.outputs.items.at(output), nullptr, {}).passed;
+            const bool theirs_same = grader::compare(cmp, theirs, their_base.outputs.items.at(output), nullptr, {}).passed;
+            if (!mine_same || theirs_same) return "";
+            const std::string with = d.at("with"), input = d.at("input");
+            return "with " + with + " the reference's picture changes and yours does not: your shader does not use " +
+                   input + " (compare with \"" + baseline + "\")";
+        };
+        auto grade_test = [&](const RubricTest& t) -> grader::TestResult {
+            grader::TestResult r;
+            r.name = t.name, r.lab = lab.folder, r.max_score = t.points, r.visibility = t.visibility;
+            const bool by_reference = t.run_with == "reference";
+            if (st.compile_error.count(lab.folder) && !by_reference) {
+                r.verdict = "compile error";
+                r.log = grader::head_tail(st.compile_error.at(lab.folder), 6000);
+                r.diagnostics.push_back("your code for this lab does not compile; fix the first error shown");
+                return r;
+            }
+            std::string missing;
+            const std::map<std::string, std::string> inputs = gather(t, missing);
+            if (!missing.empty() && !by_reference) {
+                r.verdict = "not run";
+                r.diagnostics.push_back(missing);
+                return r;
+            }
+            ProbeRun reference = ref.get(lab, t, by_reference ? std::map<std::string, std::string>{} : inputs, &done);
+            publish(reference_runs, t.name, reference);
+            if (!reference.ok) {
+                r.verdict = "grader error";
+                r.log = reference.verdict;
+                return r;
+            }
+            ProbeRun student;
+            if (by_reference) {
+                // The reference's code on the submission's data: that data alone is judged.
+                if (!missing.empty()) {
+                    r.verdict = "not run";
+                    r.diagnostics.push_back(missing);
+                    return r;
+                }
+            }
+            student = run_probe(cfg, student_job(t, inputs), &done);
+            publish(student_runs, t.name, student);
+            if (!student.ok) {
+                r.verdict = student.verdict;
+                r.log = grader::head_tail(student.log, 4000);
+                return r;
+            }
+            const json& cmp = t.spec.at("compare");
+            const std::string output = cmp.at("output");
+            const auto s_it = student.outputs.items.find(output);
+            const auto r_it = reference.outputs.items.find(output);
+            if (r_it == reference.outputs.items.end()) {
+                r.verdict = "grader error";
+                r.log = "the reference wrote no output '" + output + "'";
+                return r;
+            }
+            if (s_it == student.outputs.items.end()) {
+                r.verdict = "bad output: no '" + output + "' was written";
+                return r;
+            }
+            const grader::Output* groups = nullptr;
+            if (cmp.contains("groups") && reference.outputs.items.count(cmp.at("groups")))
+                groups = &reference.outputs.items.at(cmp.at("groups"));
+            const grader::Comparison c = grader::compare(cmp, s_it->second, r_it->second, groups,
+                                                         {&student.outputs.items, &reference.outputs.items});
+            r.metrics = c.metrics;
+            r.diagnostics = c.diagnostics;
+            r.passed = c.passed;
+            // Partial credit by the fraction within tolerance, for numeric outputs only, and
+            // never for output the stubs give (all zero, all black): that is work not done.
+            const bool partial = cmp.value("partial_credit", true) && cmp.at("metric") != "image" && !c.stub_like;
+            r.score = c.passed ? t.points : partial ? std::floor(t.points * c.fraction * 100) / 100 : 0.0;
+            r.verdict = c.passed ? "passed" : "failed";
+            if (s_it->second.type == "png") {
+                r.renderer_student = student.outputs.renderer;
+                r.renderer_reference = reference.outputs.renderer;
+                const std::string base = "images/" + slug(lab.folder) + "--" + slug(t.name);
+                bumplab::write_png((out / (base + "-yours.png")).string(), s_it->second.image);
+                bumplab::write_png((out / (base + "-reference.png")).string(), r_it->second.image);
+                r.image_student = base + "-yours.png";
+                r.image_reference = base + "-reference.png";
+                if (!c.diff.empty()) {
+                    bumplab::write_png((out / (base + "-diff.png")).string(), c.diff);
+                    r.image_diff = base + "-diff.png";
+                }
+            }
+            return r;
+        };
+        // Tests run in waves: a test that takes another test's outputs runs in a later wave
+        // than that test; within a wave, `jobs` probes run side by side.
+        std::vector<int> wave(tests.size(), 0);
+        for (bool changed = true; changed;) {
+            changed = false;
+            for (std::size_t i = 0; i < tests.size(); ++i) {
+                std::vector<std::string> after;  // the tests whose outputs this one reads
+                const json inputs = tests[i].spec.at("case").value("inputs", json::object());  // kept alive
+                for (const auto& [name, from] : inputs.items()) after.push_back(from.value("test", ""));
+                for (const auto& name : after)
+                    for (std::size_t k = 0; k < tests.size(); ++k)
+                        if (tests[k].name == name && wave[i] <= wave[k] && wave[k] < int(tests.size())) {
+                            wave[i] = wave[k] + 1;
+                            changed = true;
+                        }
+            }
+        }
+        std::vector<grader::TestResult> results(tests.size());
+        const int last_wave = tests.empty() ? -1 : *std::max_element(wave.begin(), wave.end());
+        for (int w = 0; w <= last_wave; ++w) {
+            std::vector<std::size_t> todo;
+            for (std::size_t i = 0; i < tests.size(); ++i)
+                if (wave[i] == w) todo.push_back(i);
+            // The wave's probe runs, made ahead: the references the cache lacks, then the
+            // submission's runs, each tree's cases in `jobs` batches side by side.
+            std::vector<std::vector<ProbeJob>> batches;
+            if (probe_batches_enabled()) {
+                std::vector<ProbeJob> reference_jobs, student_jobs, by_reference_jobs;
+                for (std::size_t i : todo) {
+                    const RubricTest& t = tests[i];
+                    const bool by_reference = t.run_with == "reference";
+                    std::string missing;
+                    const auto inputs = gather(t, missing);
+                    if (!missing.empty()) continue;
+                    const auto ref_inputs = by_reference ? std::map<std::string, std::string>{} : inputs;
+                    if (ref.needs_run(lab, t, ref_inputs)) reference_jobs.push_back(ref.job(lab, t, ref_inputs));
+                    if (st.compile_error.count(lab.folder) && !by_reference) continue;
+                    (by_reference ? by_reference_jobs : student_jobs).push_back(student_job(t, inputs));
+                }
+                for (auto* group : {&reference_jobs, &by_reference_jobs, &student_jobs}) {
+                    const std::size_t n = std::min<std::size_t>(std::size_t(jobs), group->size());
+                    for (std::size_t b = 0; b < n; ++b) {
+                        batches.emplace_back();
+                        for (std::size_t k = b; k < group->size(); k += n) batches.back().push_back((*group)[k]);
+                    }
+                }
+            }
+            parallel_for(batches.size(), jobs, [&](std::size_t k) { run_batch(cfg, batches[k], done, mutex); });
+            parallel_for(todo.size(), jobs, [&](std::size_t k) {
+                const RubricTest& t = tests[todo[k]];
+                try {
+                    results[todo[k]] = grade_test(t);
+                } catch (const std::exception& e) {
+                    // A grader or rubric problem costs this test only, and says so.
+                    grader::TestResult r;
+                    r.name = t.name, r.lab = lab.folder, r.max_score = t.points, r.visibility = t.visibility;
+                    r.verdict = "grader error";
+                    r.log = e.what();
+                    results[todo[k]] = r;
+                }
+            });
+        }
+        // Diagnostics that compare a test with another (its baseline), made once every wave
+        // has run, so that they add no wave: compare.distinctive_input (the input ignored) and
+        // compare.failure_hint, given when compare.hint_baseline passed.
+        for (std::size_t i = 0; i < tests.size(); ++i) {
+            grader::TestResult& r = results[i];
+            const json& cmp = tests[i].spec.at("compare");
+            if (r.passed || r.verdict != "failed") continue;
+            if (cmp.contains("failure_hint") && baseline_passed(cmp.value("hint_baseline", "")))
+                r.diagnostics.push_back(cmp.at("failure_hint").get<std::string>());
+            if (!cmp.contains("distinctive_input")) continue;
+            const auto s = student_runs.find(tests[i].name), ref_run = reference_runs.find(tests[i].name);
+            const std::string output = cmp.at("output");
+            if (s == student_runs.end() || ref_run == reference_runs.end() || !s->second.outputs.items.count(output) ||
+                !ref_run->second.outputs.items.count(output))
+                continue;
+            const std::string why = ignored_input(cmp, s->second.outputs.items.at(output), ref_run->second.outputs.items.at(output));
+            if (!why.empty()) r.diagnostics.insert(r.diagnostics.begin(), why);
+        }
+        lab_results[lab_index] = std::move(results);
+        timings.add("lab " + lab.id, since(lab_start));
+    };
+    parallel_for(labs.size(), lab_threads, grade_lab);
+    for (auto& results : lab_results)
+        for (auto& r : results) report.tests.push_back(std::move(r));
+    report.renderers = grader::renderer_lines(report.tests);
+    report.execution_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const std::string full = disk_full(work);  // measured before main() removes the scratch folder
+    if (!full.empty())
+        throw bumplab::Error(full + " after grading: compiles and probes may have failed for want of space, so no verdict is given",
+                             "free space there, or grade into a folder on another disk (--out), and grade again");
+    return report;
+}
+
+void write_reports(const grader::Report& report, const fs::path& out) {
+    // results.json last: it is what Gradescope and grade-batch read, so it exists only when
+    // the report beside it was written in full.
+    write_text(out / "report.html", grader::report_html(report, out.string()));
+    write_text(out / "results.json", grader::results_json(report));
+    std::cout << grader::summary_text(report);
+    std::cout << "report: " << (out / "report.html").string() << "\n";
+}
+
+int make_reference(const Config& cfg, const fs::path& out_dir) {
+    Reference ref{cfg, {}, fs::path(cfg.build_dir) / "grader" / "reference-cache"};
+    fs::create_directories(out_dir);
+    int count = 0;
+    for (const auto& lab : cfg.labs) {
+        fs::remove_all(out_dir / lab.folder);
+        for (const auto& t : load_rubric(cfg, lab)) {
+            if (!self_checkable(t)) continue;
+            ProbeRun pr = ref.get(lab, t, {});
+            if (!pr.ok) throw bumplab::Error(lab.folder + ": " + t.name + ": " + pr.verdict);
+            const fs::path dst = out_dir / lab.folder / slug(t.name) / "out";
+            fs::create_directories(dst);
+            fs::copy(pr.dir / "out", dst, fs::copy_options::overwrite_existing | fs::copy_options::recursive);
+            ++count;
+        }
+    }
+    std::cout << count << " reference outputs written to " << out_dir.string() << "\n";
+    return 0;
+}
+
+int calibrate(const Config& cfg) {
+    const fs::path work = fs::temp_directory_path() / ("bumplab-calibrate-" + std::to_string(::getpid()));
+    const std::vector<std::pair<std::string, std::vector<std::string>>> variants = {
+        {"LP_NUM_THREADS=2", {"LP_NUM_THREADS=2"}},
+        {"LP_NUM_THREADS=8", {"LP_NUM_THREADS=8"}},
+        {"softpipe", {"GALLIUM_DRIVER=softpipe"}},
+    };
+    std::cout << "test | variant | pixels over the test's tolerance | pixels differing at all | largest difference | mean SSIM | verdict\n";
+    for (const auto& lab : cfg.labs)
+        for (const auto& t : load_rubric(cfg, lab)) {
+            const json& cmp = t.spec.at("compare");
+            if (cmp.at("metric") != "image" || t.spec.at("case").contains("inputs")) continue;
+            const std::string sol = cfg.source_dir + "/solutions/" + lab.folder;
+            ProbeRun base = run_probe(cfg, lab, t.spec.at("case"), sol, {cfg.solution_lib_dir}, {}, work / "base");
+            if (!base.ok) throw bumplab::Error(t.name + ": " + base.verdict + "\n" + base.log);
+            const grader::Output& b = base.outputs.items.at(cmp.at("output"));
+            for (const auto& [name, env] : variants) {
+                ProbeRun v = run_probe(cfg, lab, t.spec.at("case"), sol, {cfg.solution_lib_dir}, {}, work / "variant", env);
+                if (!v.ok) throw bumplab::Error(t.name + " (" + name + "): " + v.verdict);
+                const grader::Output& o = v.outputs.items.at(cmp.at("output"));
+                const int tol = cmp.value("pixel_tolerance", 8);
+                const bumplab::ImageDiff exact = bumplab::compare_images(o.image, b.image, 0);
+                // The test's own metric decides, as it would for a student's render.
+                const grader::Comparison verdict = grader::compare(cmp, o, b);
+                std::cout << t.name << " | " << name << " | " << (1.0 - verdict.fraction) * 100 << "% over "
+                          << tol << "/255" << (cmp.value("neighbourhood", 0) ? " (neighbourhood)" : "") << " | "
+                          << exact.fraction_over * 100 << "% | " << exact.max_abs << " | " << verdict.ssim << " | "
+                          << (verdict.passed ? "passes" : "FAILS") << "\n";
+            }
+        }
+    fs::remove_all(work);
+    return 0;
+}
+
+}  // namespace grader

@@ -1,0 +1,253 @@
+#include "grader/grading.hpp"
+
+namespace grader {
+
+Timings timings;
+
+double since(std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+grader::Limits probe_limits(const ProbeJob& job) {
+    grader::Limits lim;
+    lim.cpu_seconds = job.case_spec.value("cpu_seconds", 10.0);
+    lim.wall_seconds = job.case_spec.value("wall_seconds", 20.0);
+    grader::apply_limit_overrides(lim);  // BUMPLAB_PROBE_LIMITS, for the hostile corpus only
+    return lim;
+}
+
+std::vector<std::string> scene_files(const fs::path& dir) {
+    static const std::set<std::string> sources = {".cpp", ".hpp", ".h", ".txt", ".cmake", ".py", ".md"};
+    std::vector<std::string> out;
+    std::error_code ec;
+    for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
+        if (it->is_regular_file(ec) && !sources.count(it->path().extension().string()))
+            out.push_back(fs::relative(it->path(), dir).generic_string());
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+ProbeStage stage_probe(const Config& cfg, const std::vector<ProbeJob>& jobs) {
+    const ProbeJob& first = jobs.front();
+    const LabInfo& lab = *first.lab;
+    ProbeStage st;
+    st.view = std::make_unique<grader::View>(scratch.next_view("probe-" + lab.id));
+    grader::View& v = *st.view;
+    st.probe = v.file("probe", lab.probe);
+    v.file("lib/liblab" + lab.id + "_probe.so", lab.probe_lib);
+    std::vector<const LabInfo*> loaded = {&lab};
+    for (const auto& u : lab.uses)
+        for (const auto& other : cfg.labs)
+            if (other.id == u) loaded.push_back(&other);
+    for (const LabInfo* l : loaded) {
+        const std::string name = "liblab" + l->id + "_code.so";
+        for (const auto& d : first.lib_dirs)
+            if (fs::is_regular_file(fs::path(d) / name)) {
+                v.file("lib/" + name, fs::path(d) / name);
+                break;
+            }
+        for (const auto& f : scene_files(l->scene_dir)) v.file("scenes/" + l->folder + "/" + f, fs::path(l->scene_dir) / f);
+    }
+    const fs::path common = fs::path(lab.scene_dir).parent_path() / "common";
+    for (const auto& f : scene_files(common)) v.file("scenes/common/" + f, common / f);
+    for (const auto& f : lab.files)
+        if (fs::is_regular_file(fs::path(first.lab_dir) / f)) v.file("lab/" + f, fs::path(first.lab_dir) / f);
+    for (std::size_t k = 0; k < jobs.size(); ++k) {
+        const ProbeJob& job = jobs[k];
+        fs::remove_all(job.dir);
+        const std::string run = v.writable("run/" + std::to_string(k), job.dir);
+        // The folders above a run folder: passable, not listable, by a fallback student uid.
+        chmod(job.dir.parent_path().c_str(), 0711), chmod(job.dir.parent_path().parent_path().c_str(), 0711);
+        fs::create_directories(job.dir / "out");
+        json inputs = json::object();
+        for (const auto& [name, file] : job.inputs)
+            inputs[name] = v.file("in/" + std::to_string(k) + "/" + name + fs::path(file).extension().string(), file);
+        const json c = {{"kind", job.case_spec.at("kind")}, {"params", job.case_spec.value("params", json::object())},
+                        {"lab_dir", v.at("lab")}, {"inputs", inputs}};
+        write_text(job.dir / "case.json", c.dump());
+        st.dirs.push_back(run);
+        st.untrusted = st.untrusted || job.untrusted;
+    }
+    // No shader cache: Mesa would keep one in $HOME/.cache, and a cache that one run writes
+    // and another reads is a way for student code to change the reference's pictures.
+    st.env = {"LD_LIBRARY_PATH=" + v.at("lib"), "BUMPLAB_SCENES=" + v.at("scenes"), "LD_BIND_NOW=1", "LP_NUM_THREADS=1",
+              "MESA_SHADER_CACHE_DISABLE=true"};
+    for (const auto& e : private_tmp(v)) st.env.push_back(e);
+    st.env.insert(st.env.end(), first.extra_env.begin(), first.extra_env.end());  // later entries win
+    return st;
+}
+
+std::string blocked_call_verdict(const std::string& log) {
+    const std::string marker = "bumplab-blocked: ";
+    const auto at = log.find(marker);
+    if (at == std::string::npos) return "";
+    std::string call = log.substr(at + marker.size(), log.find('\n', at) - at - marker.size());
+    call.erase(std::remove_if(call.begin(), call.end(), [](char c) { return !std::isalnum((unsigned char)c) && c != '_' && c != ' ' && c != '(' && c != ')'; }),
+               call.end());
+    call = call.substr(0, 40);
+    std::string what = "made a system call";
+    if (call == "execve" || call == "execveat") what = "tried to run a program";
+    else if (call == "fork" || call == "vfork") what = "tried to start a process";
+    else if (call == "ptrace" || call.rfind("process_vm", 0) == 0) what = "tried to look into another process";
+    else if (call == "socket") what = "tried to open a network connection";
+    else if (call == "mount" || call == "umount2" || call == "unshare" || call == "setns" || call == "pivot_root" ||
+             call == "chroot" || call.rfind("clone", 0) == 0)
+        what = "tried to change what it can see (namespaces, mounts)";
+    return "your code " + what + " (" + call + "): not allowed while grading";
+}
+
+ProbeRun finish_probe(const ProbeJob& job, const grader::RunResult& r, const grader::Limits& lim) {
+    ProbeRun pr;
+    pr.dir = job.dir;
+    pr.log = r.output;
+    // A call the filter blocked is named as such, whatever the process did next.
+    if (const std::string blocked = blocked_call_verdict(r.output); !blocked.empty()) {
+        pr.verdict = blocked;
+        return pr;
+    }
+    // Killed by SIGSYS without the line: the filter's signal arrived while signals were
+    // blocked (posix_spawn, behind system() and popen(), blocks them all), so the kernel
+    // ended the process. Nothing else sends SIGSYS.
+    if (r.verdict == grader::Verdict::crashed && r.signal == SIGSYS) {
+        pr.verdict = "your code made a system call that is not allowed while grading (SIGSYS): starting a process "
+                     "or a program (system(), popen(), fork()), a network socket, ptrace, namespaces";
+        return pr;
+    }
+    if (r.verdict != grader::Verdict::ok) {
+        pr.verdict = grader::describe(r, lim);
+        if (r.verdict == grader::Verdict::failed_exit && r.exit_code == 3)
+            pr.verdict = r.output.find("shader compile error") != std::string::npos
+                             ? "compile error: a shader does not compile"
+                             : "your code threw an error";
+        if (r.output.find("symbol lookup error") != std::string::npos ||
+            r.output.find("undefined symbol") != std::string::npos)
+            pr.verdict = "link error: a function the lab needs is missing";
+        // Not the student's doing: the probe itself could not be started (a broken build, a
+        // sandbox that failed). Named so, and counted, so that a batch grades this one again.
+        if (r.verdict == grader::Verdict::could_not_start) pr.verdict = "grader error: the probe " + pr.verdict;
+        return pr;
+    }
+    pr.outputs = grader::read_outputs((job.dir / "out").string());
+    if (!pr.outputs.error.empty()) {
+        pr.verdict = "bad output: " + pr.outputs.error;
+        return pr;
+    }
+    pr.ok = true;
+    return pr;
+}
+
+bool probe_batches_enabled() {
+    const char* v = std::getenv("BUMPLAB_PROBE_BATCH");
+    return !(v && std::string(v) == "0");
+}
+
+ProbeRun run_probe(const Config& cfg, const ProbeJob& job, const Prefetched* done) {
+    const grader::Limits lim = probe_limits(job);
+    if (done) {
+        const auto it = done->find(job.dir.string());
+        if (it != done->end()) return finish_probe(job, it->second, lim);
+    }
+    const ProbeStage st = stage_probe(cfg, {job});
+    const grader::RunResult r = grader::run({st.probe, "--case", "case.json", "--out", "out"}, st.dirs[0], st.env, lim,
+                                            st.view->jail(st.untrusted));
+    {
+        std::lock_guard<std::mutex> lock(timings.mutex);
+        timings.cases_alone += 1;
+    }
+    return finish_probe(job, r, lim);
+}
+
+ProbeRun run_probe(const Config& cfg, const LabInfo& lab, const json& case_spec, const std::string& lab_dir,
+                   const std::vector<std::string>& lib_dirs, const std::map<std::string, std::string>& inputs,
+                   const fs::path& dir, const std::vector<std::string>& extra_env) {
+    return run_probe(cfg, ProbeJob{&lab, case_spec, lab_dir, lib_dirs, inputs, dir, extra_env});
+}
+
+void run_batch(const Config& cfg, const std::vector<ProbeJob>& jobs, Prefetched& done,
+               std::mutex& mutex) {
+    if (jobs.empty()) return;
+    grader::Limits batch_lim;
+    batch_lim.wall_seconds = 5, batch_lim.cpu_seconds = 1, batch_lim.idle_seconds = 0;
+    json cases = json::array();
+    const ProbeStage st = stage_probe(cfg, jobs);
+    for (std::size_t k = 0; k < jobs.size(); ++k) {
+        const grader::Limits lim = probe_limits(jobs[k]);
+        cases.push_back({{"dir", st.dirs[k]}, {"cpu_seconds", lim.cpu_seconds},
+                         {"wall_seconds", lim.wall_seconds}, {"memory_bytes", double(lim.address_space_bytes)}});
+        batch_lim.wall_seconds += lim.wall_seconds;
+        batch_lim.cpu_seconds = std::max(batch_lim.cpu_seconds, lim.cpu_seconds);
+        batch_lim.address_space_bytes = std::max(batch_lim.address_space_bytes, lim.address_space_bytes);
+        batch_lim.idle_seconds = std::max(batch_lim.idle_seconds, lim.wall_seconds + 5);
+    }
+    const std::string batch = st.view->text("batch.json", json{{"cases", cases}}.dump());
+    auto finished = [&] {
+        long n = 0;
+        std::error_code ec;
+        for (const ProbeJob& job : jobs) n += fs::exists(job.dir / "status.json", ec) ? 1 : 0;
+        return n;
+    };
+    grader::run({st.probe, "--batch", batch}, st.dirs[0], st.env, batch_lim, st.view->jail(st.untrusted), finished);
+    {
+        std::lock_guard<std::mutex> lock(timings.mutex);
+        timings.batches += 1;
+        timings.cases_in_batches += int(jobs.size());
+    }
+    for (const ProbeJob& job : jobs) {
+        // status.json and log.txt come from the probe process, which ran the lab's code:
+        // untrusted, and read as such (a file that does not parse is a case not run).
+        // Links are not followed: the grader, outside the jail, would read their target.
+        if (fs::is_symlink(job.dir / "status.json")) continue;
+        std::ifstream in(job.dir / "status.json");
+        if (!in) continue;
+        const json st = json::parse(in, nullptr, false);
+        if (st.is_discarded() || !st.is_object()) continue;
+        const int exit_code = st.value("exit_code", -1), signal = st.value("signal", 0);
+        if (exit_code == 126 || (exit_code < 0 && signal == 0)) continue;  // the child could not set up
+        const grader::Limits lim = probe_limits(job);
+        grader::RunResult r;
+        r.wall_seconds = st.value("wall_seconds", 0.0);
+        const int log = open((job.dir / "log.txt").c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
+        if (log >= 0) r.output = grader::read_head_tail(log, lim.output_keep_bytes), close(log);
+        grader::classify(r, exit_code, signal, st.value("wall_timeout", false), lim);
+        std::lock_guard<std::mutex> lock(mutex);
+        done[job.dir.string()] = r;
+    }
+}
+
+std::string renderer_identity(const Config& cfg) {
+    static std::string id;
+    if (!id.empty()) return id;
+    const fs::path tmp = fs::temp_directory_path() / ("bumplab-grader-info-" + std::to_string(::getpid()));
+    fs::create_directories(tmp);
+    grader::Limits lim;
+    const grader::RunResult r = grader::run({cfg.build_dir + "/bin/lab01", "--info"}, tmp.string(), {}, lim);
+    fs::remove_all(tmp);
+    id = r.output;
+    return id;
+}
+
+std::string build_identity(const Config& cfg, const LabInfo& lab) {
+    static std::mutex mutex;
+    static std::map<std::string, std::string> known;
+    std::lock_guard<std::mutex> lock(mutex);
+    if (const auto it = known.find(lab.folder); it != known.end()) return it->second;
+    std::uint64_t h = fnv(read_file(lab.probe_lib), fnv(read_file(lab.probe)));
+    std::set<fs::path> scene_dirs{fs::path(lab.scene_dir), fs::path(lab.scene_dir).parent_path() / "common"};
+    std::vector<std::string> ids{lab.id};
+    for (const auto& used : lab.uses)
+        for (const auto& other : cfg.labs)
+            if (other.id == used) ids.push_back(other.id), scene_dirs.insert(other.scene_dir);
+    for (const auto& id : ids) h = fnv(read_file(fs::path(cfg.solution_lib_dir) / ("liblab" + id + "_code.so")), h);
+    for (const auto& dir : scene_dirs) {
+        std::error_code ec;
+        std::vector<fs::path> files;
+        for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
+             it.increment(ec))
+            if (it->is_regular_file(ec)) files.push_back(it->path());
+        std::sort(files.begin(), files.end());
+        for (const auto& f : files) h = fnv(f.filename().string() + read_file(f), h);
+    }
+    return known[lab.folder] = hex(h);
+}
+
+}  // namespace grader

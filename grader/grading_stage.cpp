@@ -1,0 +1,186 @@
+#include "grader/grading.hpp"
+
+namespace grader {
+
+Scratch scratch;
+
+std::vector<std::string> private_tmp(grader::View& v) {
+    if (v.jailed()) return {};
+    const std::string t = v.writable("tmp", scratch.root / "tmp" / v.folder().filename());
+    chmod((scratch.root / "tmp").c_str(), 0711);
+    return {"TMPDIR=" + t, "HOME=" + t};
+}
+
+[[noreturn]] void unreadable(const fs::path& p, const std::string& why) {
+    throw bumplab::Error(p.string() + ": cannot be read (" + why + ")",
+                         "make the submission readable by the grader (chmod -R a+rX) and grade again");
+}
+
+fs::path find_labs_root(const fs::path& submission) {
+    if (fs::is_directory(submission / "labs")) return submission / "labs";
+    return submission;
+}
+
+std::vector<std::string> compile_headers(const Config& cfg, const LabInfo& lab) {
+    const fs::path src = fs::path(cfg.source_dir);
+    std::vector<fs::path> search = {src, src / "scenes", fs::path(lab.scene_dir)};
+    std::vector<fs::path> todo = {fs::path(lab.scene_dir) / ("lab" + lab.id + ".hpp"), src / "grader" / "student_pch.hpp"};
+    for (const auto& u : lab.uses)
+        for (const auto& other : cfg.labs)
+            if (other.id == u) {
+                search.push_back(other.scene_dir);
+                todo.push_back(fs::path(other.scene_dir) / ("lab" + other.id + ".hpp"));
+            }
+    std::set<std::string> seen;
+    while (!todo.empty()) {
+        const fs::path f = todo.back();
+        todo.pop_back();
+        std::error_code ec;
+        const std::string rel = fs::relative(f, src, ec).generic_string();
+        if (ec || rel.rfind("..", 0) == 0 || !fs::is_regular_file(f, ec) || !seen.insert(rel).second) continue;
+        std::ifstream in(f);
+        for (std::string line; std::getline(in, line);) {
+            const auto hash = line.find_first_not_of(" \t");
+            if (hash == std::string::npos || line.compare(hash, 1, "#") != 0) continue;
+            const auto inc = line.find("include", hash), q1 = line.find('"', hash), q2 = line.rfind('"');
+            if (inc == std::string::npos || q1 == std::string::npos || q2 <= q1) continue;
+            const std::string name = line.substr(q1 + 1, q2 - q1 - 1);
+            std::vector<fs::path> where = {f.parent_path()};
+            where.insert(where.end(), search.begin(), search.end());
+            for (const auto& d : where)
+                if (fs::is_regular_file(d / name, ec)) {
+                    todo.push_back(fs::weakly_canonical(d / name));
+                    break;
+                }
+        }
+    }
+    std::vector<std::string> out;
+    for (const auto& rel : seen)
+        if (rel.rfind("framework/", 0) == 0 || rel.rfind("scenes/", 0) == 0) out.push_back(rel);
+    return out;
+}
+
+Stage stage_and_compile(const Config& cfg, const std::vector<LabInfo>& labs, const fs::path& submission,
+                        const fs::path& work, int jobs) {
+    Stage st;
+    const fs::path root = find_labs_root(submission);
+    // Ignored means named by no lab's manifest (not merely outside the labs graded now).
+    std::set<std::string> wanted;
+    for (const auto& lab : cfg.labs)
+        for (const auto& f : lab.files) wanted.insert(lab.folder + "/" + f);
+    // Everything else under labs/ is listed, not used, by its path in the submission. Beside a
+    // labs/ folder (a student's whole copy of the project, often) only what looks misplaced is
+    // listed: a file at the top with the name of a lab's file.
+    std::error_code ec;
+    if (::access(root.c_str(), R_OK | X_OK) != 0) unreadable(root, std::strerror(errno));
+    const bool nested = root != submission;
+    const std::string prefix = nested ? "labs/" : "";
+    try {
+        for (auto it = fs::recursive_directory_iterator(root); it != fs::recursive_directory_iterator(); ++it) {
+            if (!it->is_regular_file(ec) && !it->is_symlink(ec)) continue;
+            const std::string rel = fs::relative(it->path(), root, ec).generic_string();
+            if (!wanted.count(rel)) st.ignored.push_back(prefix + rel);
+        }
+        if (nested) {
+            std::map<std::string, std::string> lab_file;  // file name -> its place in labs/
+            for (const auto& lab : cfg.labs)
+                for (const auto& f : lab.files) lab_file.emplace(fs::path(f).filename().string(), lab.folder + "/" + f);
+            for (const auto& e : fs::directory_iterator(submission)) {
+                const auto found = lab_file.find(e.path().filename().string());
+                if (found != lab_file.end() && (e.is_regular_file(ec) || e.is_symlink(ec)))
+                    st.ignored.push_back(found->first + " (beside labs/: only labs/" + found->second + " is graded)");
+            }
+        }
+    } catch (const fs::filesystem_error& e) {
+        unreadable(e.path1().empty() ? root : e.path1(), e.code().message());
+    }
+    std::sort(st.ignored.begin(), st.ignored.end());
+
+    // The staged files and the compiled libraries are the grader's: the probes get theirs in
+    // their views (hard links), and no student uid of the fallback reads these folders.
+    for (const char* d : {"lib", "labs"}) {
+        fs::create_directories(work / d);
+        chmod((work / d).c_str(), 0700);
+    }
+    for (const auto& lab : labs) {
+        const fs::path dst = work / "labs" / lab.folder;
+        fs::create_directories(dst);
+        for (const auto& f : lab.files) {
+            const fs::path src = root / lab.folder / f;
+            const auto status = fs::symlink_status(src, ec);
+            if (ec && ec != std::errc::no_such_file_or_directory) unreadable(src, ec.message());
+            const bool usable = fs::is_regular_file(status) && fs::file_size(src, ec) <= (1u << 20);
+            if (usable && !std::ifstream(src, std::ios::binary)) unreadable(src, std::strerror(errno));
+            st.taken += usable;
+            // A missing (or unusable) file counts as the shipped stub.
+            fs::copy_file(usable ? src : fs::path(cfg.source_dir) / "labs" / lab.folder / f, dst / f,
+                          fs::copy_options::overwrite_existing);
+        }
+    }
+    grader::Limits compile_limits;
+    compile_limits.cpu_seconds = 60;
+    compile_limits.wall_seconds = 120;
+    compile_limits.address_space_bytes = 4LL << 30;
+    std::mutex mutex;
+    auto compile = [&](const LabInfo& lab) {
+        // The compile's sandbox (grader/view.hpp): a view holding the lab's staged .cpp files,
+        // the headers a lab may include (compile_headers), the precompiled header and the
+        // core library, each under /bumplab; it writes only its build folder. Not solutions/,
+        // the rubrics, the output, the build, nor any source file of the framework or the
+        // scenes (the framework's tangents.cpp would be lab 05's answer).
+        grader::View view(scratch.next_view("compile-" + lab.id));
+        const fs::path src(cfg.source_dir);
+        auto in_src = [&](const fs::path& p) {
+            return view.at("src/" + fs::relative(p, src).generic_string());
+        };
+        for (const auto& h : compile_headers(cfg, lab)) view.file("src/" + h, src / h);
+        // A compiler outside /usr (a course's wrapper) is given to the compile as one file.
+        const std::string cxx = cfg.cxx.rfind("/usr/", 0) == 0
+                                    ? cfg.cxx
+                                    : view.file("bin/" + fs::path(cfg.cxx).filename().string(), cfg.cxx);
+        std::vector<std::string> cmd = {cxx, "-std=c++17", "-O1", "-fPIC", "-shared", "-fdiagnostics-color=never"};
+        // The precompiled common headers (grader/student_pch.hpp); -Winvalid-pch says so if
+        // GCC cannot use them, and the compile goes on without.
+        if (!cfg.pch.empty()) {
+            view.file("pch/student_pch.hpp.gch", cfg.pch + ".gch");
+            cmd.insert(cmd.end(), {"-Winvalid-pch", "-include", view.file("pch/student_pch.hpp", cfg.pch)});
+        }
+        cmd.push_back("-I" + in_src(lab.scene_dir));
+        for (const auto& inc : cfg.include_dirs) cmd.push_back("-I" + in_src(inc));
+        for (const auto& u : lab.uses)
+            for (const auto& other : cfg.labs)
+                if (other.id == u) cmd.push_back("-I" + in_src(other.scene_dir));
+        for (const auto& f : lab.files)
+            if (f.size() > 4 && f.substr(f.size() - 4) == ".cpp") {
+                // Compiled from the view's root, so messages name labs/NN-topic/file.cpp:LINE:COL
+                // as the student knows it.
+                const std::string place = "labs/" + lab.folder + "/" + f;
+                view.file(place, work / place);
+                cmd.push_back(place);
+            }
+        cmd.push_back(view.file("lib/libbumplab_core.a", cfg.core_lib));
+        // The library is built in a folder of this lab's own (the only one the compile may
+        // write) and moved into lib/ afterwards.
+        const fs::path build_dir = work / ("build-" + lab.id), library = "liblab" + lab.id + "_code.so";
+        cmd.push_back("-o");
+        cmd.push_back(view.writable("build", build_dir) + "/" + library.string());
+        const grader::RunResult r = grader::run(cmd, view.at(""), private_tmp(view), compile_limits, view.jail(true));
+        std::error_code ec;
+        if (r.verdict == grader::Verdict::ok) fs::rename(build_dir / library, work / "lib" / library, ec);
+        if (r.verdict != grader::Verdict::ok) {
+            const std::string msg = r.output;
+            const std::string text = r.verdict == grader::Verdict::failed_exit
+                                               ? msg
+                                               : "the compiler " + grader::describe(r, compile_limits) + "\n" + msg;
+            std::lock_guard<std::mutex> lock(mutex);
+            st.compile_error[lab.folder] = text;
+        }
+    };
+    // Labs compile independently (a lab's library finds the labs it uses when it is loaded).
+    parallel_for(labs.size(), jobs, [&](std::size_t k) { compile(labs[k]); });
+    return st;
+}
+
+// --- running probes --------------------------------------------------------------------------
+
+}  // namespace grader
