@@ -317,10 +317,17 @@ int make_reference(const Config& cfg, const fs::path& out_dir) {
     Reference ref{cfg, {}, fs::path(cfg.build_dir) / "grader" / "reference-cache"};
     fs::create_directories(out_dir);
     int count = 0;
+    // index.json: each lab's self-checked tests and their folders, for the tools that pick
+    // the data (tools/student-kit/make_kit.py), so that which tests the self-check runs and
+    // how their folders are named is decided here only (self_checkable, slug).
+    json index = {{"about", "the self-check's tests and their folders, written by bumplab_grader reference"},
+                  {"labs", json::object()}};
     for (const auto& lab : cfg.labs) {
         fs::remove_all(out_dir / lab.folder);
+        index["labs"][lab.folder] = json::object();
         for (const auto& t : load_rubric(cfg, lab)) {
             if (!self_checkable(t)) continue;
+            index["labs"][lab.folder][t.name] = slug(t.name);
             ProbeRun pr = ref.get(lab, t, {});
             if (!pr.ok) throw bumplab::Error(lab.folder + ": " + t.name + ": " + pr.verdict);
             const fs::path dst = out_dir / lab.folder / slug(t.name) / "out";
@@ -329,6 +336,7 @@ int make_reference(const Config& cfg, const fs::path& out_dir) {
             ++count;
         }
     }
+    write_text(out_dir / "index.json", index.dump(2) + "\n");
     std::cout << count << " reference outputs written to " << out_dir.string() << "\n";
     return 0;
 }

@@ -71,15 +71,17 @@ class KitError(Exception):
     pass
 
 
-def slug(name):
-    """The grader's folder name for a test (grader/grader_main.cpp: slug)."""
-    return "".join(c if (c.isascii() and c.isalnum()) or c == "." else "-" for c in name)
-
-
-def self_checkable(test):
-    """grader/grader_main.cpp: self_checkable, the tests ./bumplab check runs."""
-    return (test.get("visibility", "visible") == "visible" and test.get("run_with") != "reference"
-            and "inputs" not in test["case"])
+def reference_index(root):
+    """grader/reference/index.json: each lab's self-checked tests and their folders, as
+    bumplab_grader reference wrote them (which tests the self-check runs, and the folders'
+    names, are the grader's to decide: grader/grading_config.cpp, self_checkable and slug)."""
+    path = os.path.join(root, "grader", "reference", "index.json")
+    try:
+        with open(path, encoding="utf-8") as f:
+            return json.load(f)["labs"]
+    except (OSError, ValueError, KeyError) as e:
+        raise KitError("grader/reference/index.json cannot be read (%s)" % e,
+                       "regenerate the reference data with ./bumplab reference, then make the kit again")
 
 
 def walk_files(root, rel_dir):
@@ -134,6 +136,7 @@ def kit_rubrics_and_reference(root, kit, report):
     """grader/rubrics/*.json with the visible tests only; grader/reference/ with the data of
     the self-checkable ones only."""
     rubric_dir = os.path.join(root, "grader", "rubrics")
+    index = reference_index(root)
     kept_reference = set()
     for name in sorted(os.listdir(rubric_dir)):
         path = "grader/rubrics/" + name
@@ -154,10 +157,11 @@ def kit_rubrics_and_reference(root, kit, report):
         rubric["tests"] = kept
         write_text(kit, path, json.dumps(rubric, indent=2, ensure_ascii=False) + "\n")
         report["rubrics"].append("%s: %d of %d tests" % (path, len(kept), len(tests)))
+        checked = index.get(lab, {})
         for t in kept:
-            if not self_checkable(t):
+            if t["name"] not in checked:
                 continue
-            rel = "grader/reference/%s/%s" % (lab, slug(t["name"]))
+            rel = "grader/reference/%s/%s" % (lab, checked[t["name"]])
             if not os.path.isdir(os.path.join(root, rel)):
                 raise KitError("%s is missing: the self-check's reference data of '%s'" % (rel, t["name"]),
                                "regenerate it with ./bumplab reference, then make the kit again")
@@ -167,7 +171,10 @@ def kit_rubrics_and_reference(root, kit, report):
             kept_reference.add(rel)
     # What grader/reference holds besides: stale data, or that of tests no longer public.
     ref_root = os.path.join(root, "grader", "reference")
+    copy_file(root, kit, "grader/reference/index.json")
     for lab in sorted(os.listdir(ref_root)):
+        if lab == "index.json":
+            continue
         if not os.path.isdir(os.path.join(ref_root, lab)):
             report["left out"].append(("grader/reference/" + lab, "not a lab's folder"))
             continue

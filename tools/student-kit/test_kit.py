@@ -36,7 +36,7 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import leaks  # noqa: E402
-from make_kit import EXCLUDED, self_checkable, slug  # noqa: E402
+from make_kit import EXCLUDED, reference_index  # noqa: E402
 
 START = time.monotonic()
 
@@ -129,6 +129,7 @@ def check_contents(root, kit):
     kit_rubrics = rubric_tests(os.path.join(kit, "grader", "rubrics"))
     if sorted(kit_rubrics) != sorted(full):
         problems.append("the kit's rubrics %s are not the tree's %s" % (sorted(kit_rubrics), sorted(full)))
+    index = reference_index(root)  # what bumplab_grader reference wrote: the self-checked tests
     expected_reference = set()
     self_checked = 0
     for lab, tests in full.items():
@@ -144,13 +145,14 @@ def check_contents(root, kit):
                 for rel, text in texts.items():
                     if t["name"] in text:
                         problems.append("%s names the %s test '%s'" % (rel, t["visibility"], t["name"]))
-                if os.path.exists(os.path.join(kit, "grader", "reference", lab, slug(t["name"]))):
-                    problems.append("the kit has the reference data of the %s test '%s'" % (t["visibility"], t["name"]))
-            if self_checkable(t):
-                expected_reference.add((lab, slug(t["name"])))
+            if t["name"] in index.get(lab, {}):
+                if not visible:
+                    problems.append("grader/reference/index.json lists the %s test '%s'" % (t["visibility"], t["name"]))
+                expected_reference.add((lab, index[lab][t["name"]]))
                 self_checked += 1
     ref = os.path.join(kit, "grader", "reference")
-    have = {(lab, d) for lab in os.listdir(ref) for d in os.listdir(os.path.join(ref, lab))}
+    have = {(lab, d) for lab in os.listdir(ref) if os.path.isdir(os.path.join(ref, lab))
+            for d in os.listdir(os.path.join(ref, lab))}
     for lab, d in sorted(have - expected_reference):
         problems.append("grader/reference/%s/%s: not the data of a self-checked test" % (lab, d))
     for lab, d in sorted(expected_reference - have):
