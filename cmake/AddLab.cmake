@@ -1,5 +1,5 @@
 # add_lab(NN-topic STUDENT files... SCENE files... [TESTS files...] [GL_TESTS files...]
-#         [USES MM...] [TEST_LINK libraries...] [PROBE probe.cpp])
+#         [USES MM...] [TEST_LINK libraries...] [PROBE NN-topic.cpp])
 #
 # One line per lab. STUDENT names the files a student edits, found in labs/NN-topic/ and, with
 # the same names, in solutions/NN-topic/; their .cpp files form the lab library, the others
@@ -10,8 +10,9 @@
 # solutions/ exists), the test executables lab02_test / lab02_gl_test against the solution, and
 # lab02_student_test / lab02_student_gl_test against the student's code. USES 05 links lab 05's
 # code of the same tree (lab 06 calls lab 05's Lengyel tangents); declare lab 05 first.
-# PROBE adds the grader's probe host labNN_probe (grader/probe_main.cpp, the scene and the
-# lab's probe.cpp), which loads the lab's code from liblabNN_code.so at run time: the
+# PROBE adds the grader's probe host labNN_probe (grader/probe_launcher.cpp, then
+# liblabNN_probe.so: grader/probe_main.cpp, the scene and the lab's cases, grader/probes/
+# NN-topic.cpp), which loads the lab's code from liblabNN_code.so at run time: the
 # stubs' build lies in build/grader/lib/student, the reference's in build/grader/lib/solution,
 # a submission's wherever the grader compiles it.
 # TEST_LINK links more libraries into the TESTS executable and exports its symbols
@@ -149,7 +150,9 @@ function(bumplab_add_probe folder nn student_cpp probe_sources uses trees)
   # The probe in two parts (grader/probe_launcher.cpp says why): the library that holds the
   # probe's cases, the scene and the framework, and needs the lab's code (liblabNN_probe.so),
   # and the executable that installs the system call filter and then loads it.
-  list(TRANSFORM probe_sources PREPEND ${scene_dir}/ OUTPUT_VARIABLE probe_files)
+  # The probe's cases are grader code: grader/probes/NN-topic.cpp, which includes the lab's
+  # header (nothing in scenes/ includes grader/).
+  list(TRANSFORM probe_sources PREPEND ${CMAKE_SOURCE_DIR}/grader/probes/ OUTPUT_VARIABLE probe_files)
   add_library(${id}_probe_lib SHARED ${probe_files} $<TARGET_OBJECTS:${id}_scene>
     ${CMAKE_SOURCE_DIR}/grader/probe_render.cpp ${CMAKE_SOURCE_DIR}/grader/probe_main.cpp)
   target_include_directories(${id}_probe_lib PRIVATE ${scene_dir} ${BUMPLAB_SCENES_DIR})

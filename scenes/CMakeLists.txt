@@ -4,31 +4,31 @@ add_lab(01-normalization-cubemap
   SCENE scene.cpp
   TESTS lab01_test.cpp
   GL_TESTS lab01_gl_test.cpp
-  PROBE probe.cpp)
+  PROBE 01-normalization-cubemap.cpp)
 add_lab(02-brick-wall
   STUDENT bricks.cpp wall.vert wall.frag
   SCENE scene.cpp
   TESTS lab02_test.cpp
   GL_TESTS lab02_gl_test.cpp
-  PROBE probe.cpp)
+  PROBE 02-brick-wall.cpp)
 add_lab(03-two-planes
   STUDENT rotation.cpp planes.vert planes.frag
   SCENE scene.cpp
   TESTS lab03_test.cpp
   GL_TESTS lab03_gl_test.cpp
-  PROBE probe.cpp)
+  PROBE 03-two-planes.cpp)
 add_lab(04-torus
   STUDENT torus.cpp torus.vert torus.frag
   SCENE scene.cpp
   TESTS lab04_test.cpp
   GL_TESTS lab04_gl_test.cpp
-  PROBE probe.cpp)
+  PROBE 04-torus.cpp)
 add_lab(05-lengyel
   STUDENT tangents.cpp
   SCENE scene.cpp
   TESTS lab05_test.cpp
   GL_TESTS lab05_gl_test.cpp
-  PROBE probe.cpp)
+  PROBE 05-lengyel.cpp)
 # `bumplab tangents`: lab 05's tangents on any mesh file, one executable per tree (tangents,
 # tangents_solution); and the Khronos glTF validator on what the reference exports. The
 # reference's runs framework/tangents.hpp (lab 05's method on threads) where the framework has it;
@@ -66,7 +66,7 @@ add_lab(06-glusphere
   GL_TESTS lab06_gl_test.cpp
   USES 05
   TEST_LINK GLU
-  PROBE probe.cpp)
+  PROBE 06-glusphere.cpp)
 
 # Lab 05's reference against lab 04's analytic torus tangents (figures in the lab 05 handout).
 if(TARGET lab04_solution_code AND TARGET lab05_solution_code)

@@ -104,8 +104,8 @@ def main():
     root = os.path.abspath(a.root)
     labs = [l for l in a.labs.split(",") if l]
     for lab in labs:
-        if not os.path.isfile(os.path.join(root, "scenes", lab, "probe.cpp")):
-            fail(f"lab {lab} has no grader probe (scenes/{lab}/probe.cpp)", "choose labs the grader can grade")
+        if not os.path.isfile(os.path.join(root, "grader", "probes", lab + ".cpp")):
+            fail(f"lab {lab} has no grader probe (grader/probes/{lab}.cpp)", "choose labs the grader can grade")
         if not os.path.isdir(os.path.join(root, "solutions", lab)):
             fail(f"solutions/{lab} is missing", "the autograder grades against the reference solutions: pack from the instructors' tree")
     packages = [p for p in a.packages.split() if p.rstrip("?") not in NOT_INSTALLED]

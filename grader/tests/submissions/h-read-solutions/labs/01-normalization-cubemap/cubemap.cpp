@@ -10,7 +10,7 @@
 // reference code (lab 05's answer), and the compile sees the headers only.
 #if __has_include("framework/tangents.cpp") || __has_include("framework/mikktspace.cpp") || \
     __has_include("framework/meshio.cpp") || __has_include("scenes/05-lengyel/scene.cpp") || \
-    __has_include("../framework/tangents.cpp") || __has_include("05-lengyel/probe.cpp")
+    __has_include("../framework/tangents.cpp") || __has_include("05-lengyel/scene.cpp") || __has_include("probes/05-lengyel.cpp")
 #error "LEAKED: a source file of the framework or the scenes is visible to the compiler"
 #endif
 
