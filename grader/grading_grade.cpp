@@ -85,49 +85,6 @@ grader::Report grade(const Config& cfg, const Options& opt) {
             return ProbeJob{&lab, t.spec.at("case"), (work / "labs" / lab.folder).string(), student_libs, inputs, dir, {}, true};
         };
         Prefetched done;  // this wave's runs, made ahead in batches
-        // A test with a distinctive input (compare.distinctive_input: {"baseline": TEST,
-        // "input": "u_normalize_cube", "with": "a 2x2 cube map"}) renders what the baseline
-        // test renders, but with an input under which the reference's picture changes. If the
-        // submission's picture did not change while the reference's did, the shader ignores
-        // that input: the diagnostic names it. "" when that is not what happened.
-        // Whether the submission passed test `name` (by its outputs, judged again; "" counts
-        // as passed).
-        auto baseline_passed = [&](const std::string& name) {
-            if (name.empty()) return true;
-            const auto t = std::find_if(tests.begin(), tests.end(), [&](const RubricTest& x) { return x.name == name; });
-            if (t == tests.end()) return false;
-            ProbeRun mine, theirs;
-            {
-                std::lock_guard<std::mutex> lock(mutex);
-                const auto s = student_runs.find(name), r = reference_runs.find(name);
-                if (s == student_runs.end() || r == reference_runs.end()) return false;
-                mine = s->second, theirs = r->second;
-            }
-            const json& cmp = t->spec.at("compare");
-            const std::string output = cmp.at("output");
-            if (!mine.ok || !theirs.ok || !mine.outputs.items.count(output) || !theirs.outputs.items.count(output)) return false;
-            return grader::compare(cmp, mine.outputs.items.at(output), theirs.outputs.items.at(output), nullptr, {}).passed;
-        };
-        auto ignored_input = [&](const json& cmp, const grader::Output& mine, const grader::Output& theirs) -> std::string {
-            const json& d = cmp.at("distinctive_input");
-            const std::string baseline = d.at("baseline");
-            ProbeRun my_base, their_base;
-            {
-                std::lock_guard<std::mutex> lock(mutex);
-                const auto s = student_runs.find(baseline), r = reference_runs.find(baseline);
-                if (s == student_runs.end() || r == reference_runs.end()) return "";
-                my_base = s->second, their_base = r->second;
-            }
-            const std::string output = cmp.at("output");
-            if (!my_base.ok || !their_base.ok || !my_base.outputs.items.count(output) || !their_base.outputs.items.count(output))
-                return "";
-            const bool mine_same = grader::compare(cmp, mine, my_base.outputs.items.at(output), nullptr, {}).passed;
-            const bool theirs_same = grader::compare(cmp, theirs, their_base.outputs.items.at(output), nullptr, {}).passed;
-            if (!mine_same || theirs_same) return "";
-            const std::string with = d.at("with"), input = d.at("input");
-            return "with " + with + " the reference's picture changes and yours does not: your shader does not use " +
-                   input + " (compare with \"" + baseline + "\")";
-        };
         auto grade_test = [&](const RubricTest& t) -> grader::TestResult {
             grader::TestResult r;
             r.name = t.name, r.lab = lab.folder, r.max_score = t.points, r.visibility = t.visibility;
@@ -272,22 +229,45 @@ grader::Report grade(const Config& cfg, const Options& opt) {
             });
         }
         // Diagnostics that compare a test with another (its baseline), made once every wave
-        // has run, so that they add no wave: compare.distinctive_input (the input ignored) and
-        // compare.failure_hint, given when compare.hint_baseline passed.
+        // has run (so that they add no wave; this lab's runs and results change no more):
+        // - compare.failure_hint: what a failure most likely means (a render from another eye:
+        //   the eye position not used), given when compare.hint_baseline (the same view from
+        //   the scene's camera) passed;
+        // - compare.distinctive_input ({"baseline": TEST, "input": "u_normalize_cube", "with":
+        //   "a 2x2 cube map"}): the test renders what its baseline renders, with an input under
+        //   which the reference's picture changes. If the submission's picture did not change
+        //   (within the test's tolerance) while the reference's did, the shader ignores that
+        //   input, and the diagnostic names it.
+        auto output_of = [](const std::map<std::string, ProbeRun>& runs, const std::string& test,
+                            const std::string& output) -> const grader::Output* {
+            const auto run = runs.find(test);
+            if (run == runs.end() || !run->second.ok) return nullptr;
+            const auto o = run->second.outputs.items.find(output);
+            return o == run->second.outputs.items.end() ? nullptr : &o->second;
+        };
+        auto passed = [&](const std::string& name) {
+            for (std::size_t k = 0; k < tests.size(); ++k)
+                if (tests[k].name == name) return results[k].passed;
+            return name.empty();
+        };
         for (std::size_t i = 0; i < tests.size(); ++i) {
             grader::TestResult& r = results[i];
             const json& cmp = tests[i].spec.at("compare");
             if (r.passed || r.verdict != "failed") continue;
-            if (cmp.contains("failure_hint") && baseline_passed(cmp.value("hint_baseline", "")))
+            if (cmp.contains("failure_hint") && passed(cmp.value("hint_baseline", "")))
                 r.diagnostics.push_back(cmp.at("failure_hint").get<std::string>());
             if (!cmp.contains("distinctive_input")) continue;
-            const auto s = student_runs.find(tests[i].name), ref_run = reference_runs.find(tests[i].name);
-            const std::string output = cmp.at("output");
-            if (s == student_runs.end() || ref_run == reference_runs.end() || !s->second.outputs.items.count(output) ||
-                !ref_run->second.outputs.items.count(output))
-                continue;
-            const std::string why = ignored_input(cmp, s->second.outputs.items.at(output), ref_run->second.outputs.items.at(output));
-            if (!why.empty()) r.diagnostics.insert(r.diagnostics.begin(), why);
+            const json& d = cmp.at("distinctive_input");
+            const std::string output = cmp.at("output"), baseline = d.at("baseline");
+            const grader::Output* mine = output_of(student_runs, tests[i].name, output);
+            const grader::Output* theirs = output_of(reference_runs, tests[i].name, output);
+            const grader::Output* my_base = output_of(student_runs, baseline, output);
+            const grader::Output* their_base = output_of(reference_runs, baseline, output);
+            if (!mine || !theirs || !my_base || !their_base) continue;
+            if (!grader::compare(cmp, *mine, *my_base).passed || grader::compare(cmp, *theirs, *their_base).passed) continue;
+            r.diagnostics.insert(r.diagnostics.begin(),
+                                 "with " + d.at("with").get<std::string>() + " the reference's picture changes and yours does not: " +
+                                     "your shader does not use " + d.at("input").get<std::string>() + " (compare with \"" + baseline + "\")");
         }
         lab_results[lab_index] = std::move(results);
         timings.add("lab " + lab.id, since(lab_start));
