@@ -53,6 +53,11 @@ option(BUMPLAB_EXPECT_STUBS "labs/ holds the shipped stubs (their tests must fai
 
 add_subdirectory(framework)
 include(cmake/AddLab.cmake)
+# The instructors' code beyond solutions/ (lab 05's method on threads), where the tree has it:
+# a student kit does not.
+if(EXISTS ${CMAKE_SOURCE_DIR}/reference/CMakeLists.txt)
+  add_subdirectory(reference)
+endif()
 add_subdirectory(scenes)
 add_subdirectory(grader)
 include(cmake/SystemTests.cmake)

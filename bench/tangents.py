@@ -8,21 +8,37 @@ size curve's linearity, thread scaling, accuracy against lab 05's reference, and
 """
 import json
 import os
+import shutil
 import subprocess
 import sys
+import tempfile
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from _common import ROOT, fmt, log, parse_args, row  # noqa: E402
 
-# Loaded files: the grader's test meshes in the repository, and the Khronos models of the shared
-# assets where they are (read in place, never copied).
+# Loaded files: the labs' meshes as the solutions export them (cmake/ExportMeshes.cmake, into a
+# temporary folder), and the Khronos models of the shared assets where they are (read in place,
+# never copied).
+EXPORTED = [("vase", "vase.gltf"), ("torus-48x96", "torus.gltf"), ("gluSphere-32x16", "sphere.gltf")]
 FILES = [
-    ("vase", "grader/reference/05-lengyel/L05.T3-tangents-of-the-vase/out/mesh.gltf"),
-    ("torus-48x96", "grader/reference/04-torus/L04.T5-the-mesh-s-tangents--48-x-96/out/mesh.gltf"),
-    ("gluSphere-32x16", "grader/reference/06-glusphere/L06.T4-analytic-tangents-of-gluSphere-1--32--16---poles-and-seam-included/out/sphere.gltf"),
     ("NormalTangentMirrorTest", "../shared/assets/gltf/NormalTangentMirrorTest/NormalTangentMirrorTest.gltf"),
 ]
+
+
+def export_meshes(build, out):
+    """The labs' meshes, made by lab 04, 05 and 06's solutions (--export): [(name, path)]."""
+    bin_dir = os.path.join(build, "bin")
+    cmd = ["cmake", "-DLAB04=" + os.path.join(bin_dir, "lab04_solution"),
+           "-DLAB05=" + os.path.join(bin_dir, "lab05_solution"),
+           "-DLAB06=" + os.path.join(bin_dir, "lab06_solution"), "-DOUT=" + out,
+           "-P", os.path.join(ROOT, "cmake", "ExportMeshes.cmake")]
+    proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    if proc.returncode != 0:
+        log("tangents: the labs' meshes could not be exported, so they are not benchmarked: " + proc.stdout.strip())
+        return []
+    return [(name, os.path.join(out, f)) for name, f in EXPORTED]
+
 
 SCALE = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
 
@@ -44,12 +60,15 @@ def main():
     args = parse_args(__doc__.splitlines()[0])
     exe = os.path.join(args.build, "bin", "tangents_bench")
     if not os.path.exists(exe):
-        log(f"tangents: {exe} is missing (does the build have libbenchmark-dev and framework/tangents.cpp?)")
+        log(f"tangents: {exe} is missing (does the build have libbenchmark-dev and reference/tangents.cpp?)")
         return 1
     cmd = [exe, "--benchmark_format=json", "--benchmark_repetitions=3",
            "--benchmark_min_time=" + ("0.05" if args.quick else "0.2")]
     if args.quick:
         cmd.append("--quick")
+    meshes = tempfile.mkdtemp(prefix="bumplab-bench-meshes-")
+    for name, path in export_meshes(args.build, meshes):
+        cmd += ["--mesh", f"{name}={path}"]
     for name, rel in FILES:
         path = os.path.normpath(os.path.join(ROOT, rel))
         if os.path.exists(path):
@@ -57,7 +76,10 @@ def main():
         else:
             log(f"tangents: {rel} is absent: not benchmarked")
     load_before = os.getloadavg()[0]
-    proc = subprocess.run(cmd, stdout=subprocess.PIPE, text=True)
+    try:
+        proc = subprocess.run(cmd, stdout=subprocess.PIPE, text=True)
+    finally:
+        shutil.rmtree(meshes, ignore_errors=True)
     if proc.returncode != 0:
         log(f"tangents: tangents_bench failed (exit {proc.returncode})")
         return 1

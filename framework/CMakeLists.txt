@@ -37,16 +37,8 @@ target_link_libraries(bumplab_meshio PUBLIC bumplab_core
 target_compile_options(bumplab_meshio PRIVATE -Wall -Wextra)
 set_target_properties(bumplab_meshio PROPERTIES POSITION_INDEPENDENT_CODE ON)  # in liblabNN_probe.so
 
-# --- Tangents at scale (tangents.hpp): lab 05's Lengyel method on threads, for big meshes.
-# Optional: a copy without tangents.cpp (a student kit: it is lab 05's answer) has no target.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tangents.cpp)
-  find_package(Threads REQUIRED)
-  add_library(bumplab_tangents STATIC tangents.cpp)
-  target_link_libraries(bumplab_tangents PUBLIC bumplab_core PRIVATE Threads::Threads)
-  target_compile_options(bumplab_tangents PRIVATE -Wall -Wextra)
-endif()
 # --- MikkTSpace tangents (mikktspace.hpp): glTF's default method, beside Lengyel's for lab 05's
-# comparison. Instructors' copy only, like tangents.cpp: a student kit has no target.
+# comparison. Instructors' copy only, like reference/tangents.cpp: a student kit has no target.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mikktspace.cpp)
   find_package(Threads REQUIRED)
   add_library(bumplab_mikktspace STATIC mikktspace.cpp)
@@ -118,22 +110,6 @@ add_executable(framework_gl_test
 target_link_libraries(framework_gl_test PRIVATE bumplab_gl bumplab_test_main)
 bumplab_discover_gl_tests(framework_gl_test "framework-gl: ")
 
-# generate_tangents against lab 05's reference (solutions/05-lengyel) on the labs' meshes: the
-# lab libraries are defined later (scenes/), which CMake resolves when it generates. Without
-# the solutions only the thread-count and determinism tests are compiled.
-if(TARGET bumplab_tangents)
-  add_executable(tangents_test tangents_test.cpp)
-  target_link_libraries(tangents_test PRIVATE bumplab_tangents bumplab_meshio bumplab_test_main)
-  target_compile_definitions(tangents_test PRIVATE BUMPLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-    BUMPLAB_GLTF_ASSETS="${CMAKE_SOURCE_DIR}/../shared/assets/gltf")
-  if(EXISTS ${BUMPLAB_SOLUTIONS_DIR}/04-torus AND EXISTS ${BUMPLAB_SOLUTIONS_DIR}/05-lengyel
-     AND EXISTS ${BUMPLAB_SOLUTIONS_DIR}/06-glusphere)
-    target_link_libraries(tangents_test PRIVATE lab04_solution_code lab06_solution_code)
-    target_compile_definitions(tangents_test PRIVATE BUMPLAB_LAB_REFERENCE=1)
-  endif()
-  doctest_discover_tests(tangents_test TEST_PREFIX "framework: ")
-endif()
-
 # generate_mikktspace against MikkTSpace itself: the npm package mikktspace (WebAssembly) run by
 # tools/mikktspace-peer/peer.js under node, installed by ./bumplab; without node or the package
 # the comparisons print "bumplab-skip: ..." and ctest reports them skipped.
@@ -146,7 +122,15 @@ if(TARGET bumplab_mikktspace)
   target_link_libraries(mikktspace_test PRIVATE bumplab_mikktspace bumplab_meshio bumplab_test_main)
   target_compile_definitions(mikktspace_test PRIVATE BUMPLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     BUMPLAB_GLTF_ASSETS="${CMAKE_SOURCE_DIR}/../shared/assets/gltf"
-    BUMPLAB_NODE="${BUMPLAB_NODE_EXECUTABLE}" BUMPLAB_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
+    BUMPLAB_NODE="${BUMPLAB_NODE_EXECUTABLE}" BUMPLAB_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}"
+    BUMPLAB_LAB_MESHES="${CMAKE_BINARY_DIR}/lab_meshes")
+  # The labs' meshes it compares on, exported by the solutions (run, not linked: the framework
+  # links no lab library; the fixture is scenes/CMakeLists.txt's). Without the solutions the
+  # comparison has the Khronos models and the generated meshes only.
+  set(mikk_fixture "")
+  if(BUMPLAB_HAVE_SOLUTIONS)
+    set(mikk_fixture FIXTURES_REQUIRED lab_meshes)
+  endif()
   doctest_discover_tests(mikktspace_test TEST_PREFIX "framework: "
-    PROPERTIES SKIP_REGULAR_EXPRESSION "bumplab-skip:")
+    PROPERTIES SKIP_REGULAR_EXPRESSION "bumplab-skip:" ${mikk_fixture})
 endif()

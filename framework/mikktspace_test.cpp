@@ -1,9 +1,9 @@
 // generate_mikktspace (mikktspace.hpp) against real MikkTSpace: the npm package `mikktspace`
 // (the reference implementation's Rust port, in WebAssembly), run under node by
 // tools/mikktspace-peer/peer.js on the same unindexed corners. On the Khronos tangent models
-// (where ../shared/assets/gltf has them), the labs' meshes (the grader's reference files: the
-// vase, lab 04's torus, gluSphere, lab 05's mirrored sheet and degenerate sheet) and generated
-// ones (a mirror seam with shared vertices, uneven and flipped UVs, degenerate UVs): the angle
+// (where ../shared/assets/gltf has them), the labs' meshes (lab 05's vase, lab 04's torus and
+// gluSphere, as the solutions export them) and generated ones (a mirror seam with shared
+// vertices, a mirrored sheet like lab 05's, uneven and flipped UVs, degenerate UVs): the angle
 // between our tangent and the peer's per corner (median, 99th percentile, max) and the w
 // mismatches. Then the same with the angle weighting off and with the seam split off, which
 // must break the thresholds on named meshes; NormalTangentMirrorTest against its own tangents;
@@ -36,6 +36,7 @@ namespace {
 
 const std::string kSource = BUMPLAB_SOURCE_DIR;
 const std::string kAssets = BUMPLAB_GLTF_ASSETS;
+const std::string kMeshes = BUMPLAB_LAB_MESHES;  // cmake/ExportMeshes.cmake writes them
 const std::string kNode = BUMPLAB_NODE;  // empty: node was not found at configure time
 const std::string kPeer = kSource + "/tools/mikktspace-peer";
 
@@ -76,6 +77,19 @@ std::vector<std::pair<std::string, bumplab::Mesh>> generated_meshes() {
                      height_field(-1, 1, 16, 12, [](float x, float y) {
                          return glm::vec2(std::fabs(x) + 0.1f * y * y, 0.5f * y);
                      }));
+    // NormalTangentMirrorTest's idea, as lab 05's mirrored sheet: the right half reuses the left
+    // half's texture mirrored in s, with vertices of its own along the mirror line. Those have
+    // the left's position, normal and (s, t), so MikkTSpace welds them: the seam split matters.
+    {
+        bumplab::Mesh m = height_field(-1, 0, 10, 16, [](float x, float y) { return glm::vec2(x + 1, 0.5f * y + 0.5f); });
+        const bumplab::Mesh right = height_field(0, 1, 10, 16, [](float x, float y) { return glm::vec2(1 - x, 0.5f * y + 0.5f); });
+        const std::uint32_t base = std::uint32_t(m.positions.size());
+        m.positions.insert(m.positions.end(), right.positions.begin(), right.positions.end());
+        m.normals.insert(m.normals.end(), right.normals.begin(), right.normals.end());
+        m.texcoords.insert(m.texcoords.end(), right.texcoords.begin(), right.texcoords.end());
+        for (const std::uint32_t i : right.indices) m.indices.push_back(base + i);
+        out.emplace_back("mirrored sheet", m);
+    }
     // Uneven triangles: texture coordinates jittered, some cells' UVs flipped, so faces around
     // a vertex differ in direction and angle (the angle weighting).
     {
@@ -111,18 +125,17 @@ std::vector<std::pair<std::string, bumplab::Mesh>> generated_meshes() {
     return out;
 }
 
-// The meshes compared: Khronos models and the labs' reference files where present, then the
-// generated ones.
+// The meshes compared: Khronos models and the labs' meshes as the solutions export them (the
+// fixture lab_meshes, scenes/CMakeLists.txt and cmake/ExportMeshes.cmake) where present,
+// then the generated ones (a mirror seam, degenerate triangles).
 std::vector<std::pair<std::string, bumplab::Mesh>> meshes() {
     std::vector<std::pair<std::string, bumplab::Mesh>> out;
     const std::pair<const char*, std::string> files[] = {
         {"NormalTangentTest", kAssets + "/NormalTangentTest/NormalTangentTest.gltf"},
         {"NormalTangentMirrorTest", kAssets + "/NormalTangentMirrorTest/NormalTangentMirrorTest.gltf"},
-        {"vase", kSource + "/grader/reference/05-lengyel/L05.T3-tangents-of-the-vase/out/mesh.gltf"},
-        {"torus 48x96", kSource + "/grader/reference/04-torus/L04.T5-the-mesh-s-tangents--48-x-96/out/mesh.gltf"},
-        {"gluSphere(1, 32, 16)", kSource + "/grader/reference/06-glusphere/L06.T4-analytic-tangents-of-gluSphere-1--32--16---poles-and-seam-included/out/sphere.gltf"},
-        {"mirrored sheet", kSource + "/grader/reference/05-lengyel/L05.T4-a-mirrored-texture--w----1-on-the-mirrored-half/out/mesh.gltf"},
-        {"degenerate sheet", kSource + "/grader/reference/05-lengyel/L05.T5-a-mesh-with-degenerate-triangles--no-NaN--neighbours-unchanged/out/mesh.gltf"},
+        {"vase", kMeshes + "/vase.gltf"},
+        {"torus 48x96", kMeshes + "/torus.gltf"},
+        {"gluSphere(1, 32, 16)", kMeshes + "/sphere.gltf"},
     };
     for (const auto& [name, path] : files) {
         if (!fs::exists(path)) {
@@ -297,7 +310,7 @@ TEST_CASE("mikktspace without the angle weighting is caught: the vase, the uneve
     }
 }
 
-TEST_CASE("mikktspace without the seam split is caught: the mirror seam and lab 05's mirrored sheet break the thresholds") {
+TEST_CASE("mikktspace without the seam split is caught: the mirror seam and a mirrored sheet like lab 05's break the thresholds") {
     if (const std::string why = peer_missing(); !why.empty()) {
         std::cout << "bumplab-skip: " << why << "\n";
         return;

@@ -34,7 +34,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import leaks  # noqa: E402
 
-# Top-level entries of the kit; everything else of the tree stays out (and is listed).
+# Top-level entries of the kit; everything else of the tree stays out (and is listed): solutions/,
+# reference/ (the fast Lengyel generator: lab 05's answer on threads), tools/, bench/, fuzz/.
 TOP_FILES = [".clang-format", ".editorconfig", ".gitignore", "CMakeLists.txt", "README.md", "bumplab"]
 TOP_DIRS = ["cmake", "docs", "framework", "grader", "labs", "scenes"]
 # Inside those, what stays out (repo paths; a folder excludes all below it).
@@ -43,9 +44,6 @@ EXCLUDED = {
     "cmake/GradescopeTest.cmake": "the instructors' Gradescope packaging test",
     "cmake/Sanitizers.cmake": "the developers' sanitizer builds",
     "grader/tests": "the corpus: solution code with one change per submission",
-    "framework/tangents.hpp": "the fast reference tangent generator: lab 05's solution, multi-threaded",
-    "framework/tangents.cpp": "the fast reference tangent generator: lab 05's solution, multi-threaded",
-    "framework/tangents_test.cpp": "its test against lab 05's reference",
     "framework/mikktspace.hpp": "the MikkTSpace generator: instructors' code beside the fast Lengyel one",
     "framework/mikktspace.cpp": "the MikkTSpace generator: instructors' code beside the fast Lengyel one",
     "framework/mikktspace_test.cpp": "its test against MikkTSpace's WebAssembly build",

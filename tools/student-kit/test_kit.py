@@ -88,7 +88,7 @@ def rubric_tests(rubric_dir):
 
 def check_contents(root, kit):
     problems = []
-    for d in ("solutions", "grader/tests", ".ci", "tools", ".git"):
+    for d in ("solutions", "reference", "grader/tests", ".ci", "tools", ".git"):
         if os.path.exists(os.path.join(kit, d)):
             problems.append("the kit has %s/" % d)
     # Every path make_kit leaves out (the fast Lengyel and the MikkTSpace generators among them:
@@ -96,9 +96,9 @@ def check_contents(root, kit):
     for rel in EXCLUDED:
         if os.path.exists(os.path.join(kit, rel)):
             problems.append("the kit has %s, which make_kit.py leaves out (%s)" % (rel, EXCLUDED[rel]))
-    for name in ("mikktspace.cpp", "tangents.cpp"):
-        if os.path.exists(os.path.join(kit, "framework", name)):
-            problems.append("the kit has framework/%s" % name)
+    for rel in ("framework/mikktspace.cpp", "framework/tangents.cpp", "reference/tangents.cpp"):
+        if os.path.exists(os.path.join(kit, rel)):
+            problems.append("the kit has %s" % rel)
     # No file of solutions/ or of the corpus, whole (short shaders included).
     secret = {}
     for tree in ("solutions", "grader/tests"):

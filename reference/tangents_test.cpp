@@ -2,8 +2,8 @@
 // solutions/05-lengyel, on the labs' meshes, the grader's test meshes and meshes with
 // degenerate triangles, for 1, 2 and 3 threads; its determinism; its spill lists and their
 // rescan fallback; its errors. The comparisons with the reference are compiled where the
-// solutions are (BUMPLAB_LAB_REFERENCE, framework/CMakeLists.txt); the rest always.
-#include "framework/tangents.hpp"
+// solutions are (BUMPLAB_LAB_REFERENCE, reference/CMakeLists.txt); the rest always.
+#include "reference/tangents.hpp"
 
 #include <doctest/doctest.h>
 
@@ -262,20 +262,17 @@ TEST_CASE("tangents: equal to lab 05's reference on meshes with degenerate trian
     CHECK(got.tangents.back() == glm::vec4(0, 1, 0, 1));
 }
 
-TEST_CASE("tangents: equal to lab 05's reference on the grader's and Khronos' mesh files") {
+TEST_CASE("tangents: equal to lab 05's reference on the labs' and Khronos' mesh files") {
     namespace fs = std::filesystem;
     int files = 0;
-    for (const char* lab : {"04-torus", "05-lengyel", "06-glusphere"}) {
-        const fs::path dir = fs::path(root()) / "grader" / "reference" / lab;
-        if (!fs::exists(dir)) continue;
-        for (const auto& entry : fs::recursive_directory_iterator(dir)) {
-            if (entry.path().extension() != ".gltf") continue;
-            check_against_reference(entry.path().parent_path().parent_path().filename().string(),
-                                    bumplab::read_mesh(entry.path().string()));
-            ++files;
-        }
+    // The labs' meshes as the solutions export them (the fixture lab_meshes,
+    // cmake/ExportMeshes.cmake): the vase, tori and gluSpheres of two sizes each.
+    for (const auto& entry : fs::directory_iterator(BUMPLAB_LAB_MESHES)) {
+        if (entry.path().extension() != ".gltf") continue;
+        check_against_reference(entry.path().stem().string(), bumplab::read_mesh(entry.path().string()));
+        ++files;
     }
-    CHECK(files > 0);
+    CHECK(files == 5);
     for (const char* model : {"NormalTangentTest", "NormalTangentMirrorTest"}) {
         const fs::path file =
             fs::path(BUMPLAB_GLTF_ASSETS) / model / (std::string(model) + ".gltf");
