@@ -125,3 +125,8 @@ add_test(NAME "grader batch: shards merged"
 set_tests_properties("grader batch: grade a class" PROPERTIES FIXTURES_SETUP bumplab_batch_class TIMEOUT 300)
 set_tests_properties("grader batch: kill -9 twice and resume" "grader batch: shards merged"
   PROPERTIES FIXTURES_REQUIRED bumplab_batch_class TIMEOUT 300)
+
+# The shipped reference data (grader/reference/, the self-check's): small, no copies, one
+# folder per probe case with the outputs read, current, and a stale index refused.
+add_test(NAME "grader reference data: shipped once per case, current, stale refused"
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_reference_data.py --build ${CMAKE_BINARY_DIR})

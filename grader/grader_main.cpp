@@ -1,7 +1,8 @@
 // bumplab_grader: grades a submission against the reference solutions (see docs/grader.md).
 //
 //   bumplab_grader --config build/grader/config.json grade SUBMISSION --out DIR [--labs 01,02]
-//   bumplab_grader --config ... check [LAB]            the public tests, shipped reference data
+//   bumplab_grader --config ... check [LAB] [--reference-data DIR]   the public tests, shipped
+//                                                      reference data (grader/reference)
 //   bumplab_grader --config ... reference --out DIR    reference data from solutions/
 //
 // One tangent's trip: the submission's manifest files are staged, each lab is compiled into
@@ -136,7 +137,7 @@ int main(int argc, char** argv) {
         } else if (command == "check") {
             opt.submission = cfg.source_dir;
             opt.public_only = true;
-            opt.shipped_reference = cfg.source_dir + "/grader/reference";
+            if (opt.shipped_reference.empty()) opt.shipped_reference = cfg.source_dir + "/grader/reference";
             if (!positional.empty()) opt.labs.insert(positional[0]);
             if (opt.out.empty()) opt.out = cfg.source_dir + "/out/check";
         } else {

@@ -232,6 +232,13 @@ std::string renderer_identity(const Config& cfg);
 // a cache entry that the students' renders, made by the new probe, no longer match.
 std::string build_identity(const Config& cfg, const LabInfo& lab);
 
+// The shipped reference data (grader/reference/, written by make_reference): one folder per
+// distinct probe case of the self-checked tests, named by the case's hash (shipped_key), with
+// only the outputs their comparisons read; index.json maps each test to its folder.
+std::string shipped_key(const RubricTest& t);
+// The folder of a test's data under DIR/LAB, from DIR/index.json; "" when it has none.
+std::string shipped_folder(const fs::path& dir, const LabInfo& lab, const RubricTest& t);
+
 // The reference outputs of one test: from the shipped data (check), or computed from
 // solutions/ and cached by a hash of the solution files, the probe and its scenes' files, the
 // case and the renderer.
@@ -264,8 +271,10 @@ struct Reference {
                  const Prefetched* done = nullptr) {
         if (!shipped.empty()) {
             ProbeRun pr;
-            pr.dir = shipped / lab.folder / slug(t.name);
-            pr.outputs = grader::read_outputs((pr.dir / "out").string());
+            const std::string folder = shipped_folder(shipped, lab, t);
+            pr.dir = shipped / lab.folder / folder;
+            pr.outputs = folder.empty() ? grader::ProbeOutputs{{}, "grader/reference/index.json has no entry for this test's case", ""}
+                                        : grader::read_outputs((pr.dir / "out").string());
             pr.ok = pr.outputs.error.empty();
             pr.verdict = pr.ok ? "" : "the shipped reference data is missing or broken: " + pr.outputs.error +
                                            " (regenerate it with ./bumplab reference)";
@@ -314,8 +323,9 @@ grader::Report grade(const Config& cfg, const Options& opt);
 
 void write_reports(const grader::Report& report, const fs::path& out);
 
-// Runs every test's reference case from solutions/ and copies the outputs into DIR (the
-// shipped reference data for the students' self-check).
+// Runs every self-checked test's reference case from solutions/ and writes the shipped
+// reference data for the students' self-check into DIR: one folder per distinct case, with
+// the outputs the comparisons read (reference_outputs_read) and a manifest of those only.
 int make_reference(const Config& cfg, const fs::path& out_dir);
 
 // Measures what the render thresholds must absorb: each render test's reference against the

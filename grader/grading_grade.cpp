@@ -293,31 +293,89 @@ void write_reports(const grader::Report& report, const fs::path& out) {
     std::cout << "report: " << (out / "report.html").string() << "\n";
 }
 
+std::string shipped_key(const RubricTest& t) {
+    return "case-" + hex(fnv(t.spec.at("case").dump()));
+}
+
+std::string shipped_folder(const fs::path& dir, const LabInfo& lab, const RubricTest& t) {
+    // Read per test: a small file, and a self-check's only. A folder name that is not one
+    // make_reference writes (a path, a dot), or not this case's, counts as no entry.
+    try {
+        const json index = json::parse(read_file(dir / "index.json"));
+        const json& labs = index.at("labs");
+        if (!labs.contains(lab.folder) || !labs.at(lab.folder).contains(t.name)) return "";
+        const std::string folder = labs.at(lab.folder).at(t.name).get<std::string>();
+        if (folder.rfind("case-", 0) != 0 || folder.find_first_not_of("case-0123456789abcdef") != std::string::npos) return "";
+        // Data made for another version of the test's case is stale: none.
+        return folder == shipped_key(t) ? folder : "";
+    } catch (const std::exception&) {
+        return "";
+    }
+}
+
 int make_reference(const Config& cfg, const fs::path& out_dir) {
     Reference ref{cfg, {}, fs::path(cfg.build_dir) / "grader" / "reference-cache"};
-    fs::create_directories(out_dir);
-    int count = 0;
-    // index.json: each lab's self-checked tests and their folders, for the tools that pick
-    // the data (tools/student-kit/make_kit.py), so that which tests the self-check runs and
-    // how their folders are named is decided here only (self_checkable, slug).
-    json index = {{"about", "the self-check's tests and their folders, written by bumplab_grader reference"},
+    // The folder is replaced whole: only one that holds reference data (or nothing) is.
+    if (fs::exists(out_dir) && !fs::is_empty(out_dir) && !fs::exists(out_dir / "index.json"))
+        throw bumplab::Error(out_dir.string() + " is not reference data (it has files but no index.json), so it is not replaced",
+                             "give ./bumplab reference a new or empty folder, or grader/reference");
+    // Written beside the target and renamed over it, so a failed run leaves the old data whole.
+    const fs::path tmp = out_dir.string() + ".tmp." + std::to_string(::getpid());
+    fs::remove_all(tmp);
+    fs::create_directories(tmp);
+    int tests = 0, folders = 0;
+    // index.json: each lab's self-checked tests and their folders, for the self-check and the
+    // tools that pick the data (tools/student-kit/make_kit.py), so that which tests the
+    // self-check runs and where their data is are decided here only (self_checkable,
+    // shipped_key).
+    json index = {{"about", "the self-check's tests and their folders (one per distinct probe case), written by "
+                            "bumplab_grader reference"},
                   {"labs", json::object()}};
     for (const auto& lab : cfg.labs) {
-        fs::remove_all(out_dir / lab.folder);
         index["labs"][lab.folder] = json::object();
+        std::map<std::string, std::set<std::string>> reads;  // folder -> the outputs read
+        std::map<std::string, ProbeRun> runs;                // folder -> its reference run
+        std::map<std::string, json> cases;                   // folder -> the case it answers
         for (const auto& t : load_rubric(cfg, lab)) {
             if (!self_checkable(t)) continue;
-            index["labs"][lab.folder][t.name] = slug(t.name);
-            ProbeRun pr = ref.get(lab, t, {});
-            if (!pr.ok) throw bumplab::Error(lab.folder + ": " + t.name + ": " + pr.verdict);
-            const fs::path dst = out_dir / lab.folder / slug(t.name) / "out";
+            const std::string key = shipped_key(t);
+            index["labs"][lab.folder][t.name] = key;
+            const auto wanted = grader::reference_outputs_read(t.spec.at("compare"));
+            reads[key].insert(wanted.begin(), wanted.end());
+            if (!runs.count(key)) {
+                ProbeRun pr = ref.get(lab, t, {});
+                if (!pr.ok) throw bumplab::Error(lab.folder + ": " + t.name + ": " + pr.verdict);
+                runs[key] = pr;
+                cases[key] = t.spec.at("case");
+            }
+            ++tests;
+        }
+        for (const auto& [key, names] : reads) {
+            const fs::path src = runs.at(key).dir / "out", dst = tmp / lab.folder / key / "out";
             fs::create_directories(dst);
-            fs::copy(pr.dir / "out", dst, fs::copy_options::overwrite_existing | fs::copy_options::recursive);
-            ++count;
+            json manifest = json::parse(read_file(src / "manifest.json"));
+            json kept = json::object();
+            for (const auto& name : names) {
+                if (!manifest.at("outputs").contains(name))
+                    throw bumplab::Error(lab.folder + ": the reference's run of " + key + " wrote no output '" + name + "'",
+                                         "check the rubric's compare spec against the probe's outputs");
+                const json& o = manifest.at("outputs").at(name);
+                kept[name] = o;
+                fs::copy_file(src / o.at("file").get<std::string>(), dst / o.at("file").get<std::string>());
+            }
+            manifest["outputs"] = kept;
+            // The case it answers, so that the folder says what made it (and no two are alike).
+            manifest["case"] = cases.at(key);
+            manifest["lab"] = lab.folder;
+            write_text(dst / "manifest.json", manifest.dump(1) + "\n");
+            ++folders;
         }
     }
-    write_text(out_dir / "index.json", index.dump(2) + "\n");
-    std::cout << count << " reference outputs written to " << out_dir.string() << "\n";
+    write_text(tmp / "index.json", index.dump(2) + "\n");
+    fs::remove_all(out_dir);
+    fs::rename(tmp, out_dir);
+    std::cout << tests << " self-checked tests, " << folders << " distinct cases: reference data written to "
+              << out_dir.string() << "\n";
     return 0;
 }
 

@@ -415,4 +415,18 @@ Comparison compare(const nlohmann::json& spec, const Output& st, const Output& r
     return Comparison{0, false, {}, {"rubric error: unknown metric '" + metric + "'"}, {}, -1};
 }
 
+std::set<std::string> reference_outputs_read(const nlohmann::json& spec) {
+    std::set<std::string> names = {spec.value("output", "")};
+    // The spec keys that name another output of the reference's run (compare_tangents' normals
+    // and bitangents, the groups of the per-group diagnostics, compare_mesh's arguments).
+    for (const char* key : {"groups", "normals", "bitangents", "args"})
+        if (spec.contains(key) && spec.at(key).is_string()) names.insert(spec.at(key).get<std::string>());
+    // compare_mesh reads the whole mesh by its prefix (mesh_view).
+    if (spec.value("metric", "") == "mesh" && spec.contains("mesh"))
+        for (const char* part : {"positions", "normals", "texcoords", "indices"})
+            names.insert(spec.at("mesh").get<std::string>() + "." + part);
+    names.erase("");
+    return names;
+}
+
 }  // namespace grader

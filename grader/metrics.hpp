@@ -26,6 +26,7 @@
 // Every number a rubric gives is documented beside it there, with where it came from.
 #pragma once
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,12 @@ struct Context {
 // in the spec names them (e.g. the cube map faces).
 Comparison compare(const nlohmann::json& spec, const Output& student, const Output& reference,
                    const Output* groups = nullptr, const Context& context = {});
+
+// The names of the reference run's outputs that compare() reads for this spec: "output" and
+// the outputs other keys name (normals, bitangents, groups, a mesh's parts, its arguments).
+// The shipped reference data keeps these only (make_reference); the student's run may be read
+// for more (the indices, positions and texture coordinates its tangents were made from).
+std::set<std::string> reference_outputs_read(const nlohmann::json& spec);
 
 // Mean SSIM of two images' luminance over 8x8 windows (Wang et al. 2004, C1 = (0.01 L)^2,
 // C2 = (0.03 L)^2, L = 255). Exposed for tests.

@@ -160,6 +160,8 @@ def kit_rubrics_and_reference(root, kit, report):
             if t["name"] not in checked:
                 continue
             rel = "grader/reference/%s/%s" % (lab, checked[t["name"]])
+            if rel in kept_reference:
+                continue  # tests of one probe case share its folder
             if not os.path.isdir(os.path.join(root, rel)):
                 raise KitError("%s is missing: the self-check's reference data of '%s'" % (rel, t["name"]),
                                "regenerate it with ./bumplab reference, then make the kit again")
@@ -179,7 +181,7 @@ def kit_rubrics_and_reference(root, kit, report):
         for test in sorted(os.listdir(os.path.join(ref_root, lab))):
             rel = "grader/reference/%s/%s" % (lab, test)
             if rel not in kept_reference:
-                report["left out"].append((rel, "no visible self-checked test of that name"))
+                report["left out"].append((rel, "the data of no visible self-checked test"))
 
 
 def check_stubs(root):
