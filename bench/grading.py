@@ -25,6 +25,9 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from _common import ROOT, fmt, log, parse_args, row  # noqa: E402
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+sys.path.insert(0, os.path.join(ROOT, "grader", "tests"))
+from run_corpus import entry_files  # noqa: E402  a corpus entry's files, its patch applied
 
 
 def grader(build, *args, env=None):
@@ -39,16 +42,15 @@ def grader(build, *args, env=None):
 
 
 def submission_from(tmp, name, overlay=None):
-    """The reference solutions as a submission, with a corpus entry's files laid over them."""
+    """The reference solutions as a submission, with a corpus entry's files laid over them
+    (its change.patch applied, grader/tests/run_corpus.py)."""
     dst = os.path.join(tmp, name)
     shutil.copytree(os.path.join(ROOT, "solutions"), os.path.join(dst, "labs"))
     if overlay:
-        src = os.path.join(overlay, "labs")
-        for dirpath, _, files in os.walk(src):
-            for f in files:
-                rel = os.path.relpath(os.path.join(dirpath, f), src)
-                os.makedirs(os.path.dirname(os.path.join(dst, "labs", rel)), exist_ok=True)
-                shutil.copy(os.path.join(dirpath, f), os.path.join(dst, "labs", rel))
+        for rel, data in entry_files(os.path.basename(overlay)).items():
+            os.makedirs(os.path.dirname(os.path.join(dst, rel)), exist_ok=True)
+            with open(os.path.join(dst, rel), "wb") as f:
+                f.write(data)
     return dst
 
 

@@ -91,6 +91,9 @@ foreach(entry ${corpus})
   # 77: an entry that tests the jail where the jail cannot run (run_corpus.py, "needs_jail").
   set_tests_properties("grader corpus: ${name}" PROPERTIES SKIP_RETURN_CODE 77)
 endforeach()
+# Entries store their change to solutions/ as change.patch, not copies (tests/test_corpus_changes.py).
+add_test(NAME "grader corpus: changes apply and no entry copies a solution"
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_corpus_changes.py)
 
 add_test(NAME "grader report.html loads in headless chromium"
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_report.py --build ${CMAKE_BINARY_DIR})

@@ -1,9 +1,25 @@
 #!/usr/bin/env python3
-"""Grades one submission of the test corpus and checks the grader's verdicts.
+r"""Grades one submission of the test corpus and checks the grader's verdicts.
 
-grader/tests/submissions/NAME/ holds expect.json and the files of labs/ that the submission
-changes; every other file of the labs it names comes from solutions/ (so a submission makes
-exactly one mistake, or is a correct variant written differently). expect.json:
+grader/tests/submissions/NAME/ holds expect.json and what the submission changes in the labs it
+names; every other file of those labs comes from solutions/ (so a submission makes exactly one
+mistake, or is a correct variant written differently). The change is change.patch, a unified diff
+against solutions/ as they are now, made from the repository's root with
+
+  diff -u --suppress-blank-empty --label solutions/05-lengyel/tangents.cpp \
+      --label labs/05-lengyel/tangents.cpp solutions/05-lengyel/tangents.cpp mine/tangents.cpp \
+      >> grader/tests/submissions/NAME/change.patch
+
+once per file: "+++ labs/NN-topic/FILE" names the file (relative to the submission's root),
+"--- solutions/NN-topic/FILE" its base. It is applied strictly (apply_patch): every context and
+removed line as written, at the line its hunk names or, where the solution has moved, at the one
+place where they all stand together. Where they stand nowhere the patch is stale and the entry
+fails (exit status 1) naming the hunk, the line and the solution's file: make the mistake again in
+the solution as it is now and the patch anew. A path outside labs/, or a file no solution has, is
+refused. Files written anew rather than edited (less than half of the solution's lines kept) lie
+whole in NAME/labs/NN-topic/ instead; a file is in one or the other
+(tests/test_corpus_changes.py checks the corpus for copies). A script that needs an entry's
+files as graded imports this one: entry_files(NAME), or stage(NAME, expect, DIR). expect.json:
 
   {"labs": ["02"],
    "about": "what the student did",
@@ -58,6 +74,7 @@ import hashlib
 import io
 import json
 import os
+import re
 import shutil
 import socket
 import subprocess
@@ -69,6 +86,220 @@ import zipfile
 from html import escape as html_escape
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+CORPUS = os.path.join(ROOT, "grader", "tests", "submissions")
+PATCH = "change.patch"
+FIX = 'update the patch to the solution as it is now (docs/grader.md, "The test corpus")'
+
+
+class CorpusError(Exception):
+    """An entry that cannot be staged; the message says what to fix."""
+
+
+def split_lines(data):
+    """bytes -> lines, each with its b"\\n" (the last one may lack it)."""
+    return re.findall(rb"[^\n]*\n|[^\n]+$", data)
+
+
+def show(line):
+    return line.rstrip(b"\n").decode("utf-8", "replace")
+
+
+class Hunk:
+    """One @@ block: the solution's lines it needs (context and removed) and what replaces them."""
+
+    def __init__(self, number, at, old_start, old_len):
+        self.number, self.at, self.old_start, self.old_len = number, at, old_start, old_len
+        self.lines = []  # (tag, bytes): tag " " context, "-" removed, "+" added
+
+    def old(self):
+        return [text for tag, text in self.lines if tag != "+"]
+
+    def new(self):
+        return [text for tag, text in self.lines if tag != "-"]
+
+
+def patch_path(raw, line_no, what):
+    """The text of a ---/+++ line's path (diff -u's tab and timestamp dropped)."""
+    try:
+        path = raw.rstrip(b"\n").split(b"\t")[0].decode("utf-8")
+    except UnicodeDecodeError:
+        raise CorpusError(f"{PATCH} line {line_no}: the {what} path is not UTF-8")
+    return path
+
+
+def checked_target(path, line_no):
+    """labs/NN-topic/FILE, or CorpusError for a path that could escape the submission."""
+    parts = path.split("/")
+    if (path.startswith("/") or "\\" in path or len(parts) < 3 or parts[0] != "labs"
+            or any(p in ("", ".", "..") for p in parts)):
+        raise CorpusError(f'{PATCH} line {line_no} names "{path}", a path outside labs/ or not plain: each file '
+                          f"is named labs/NN-topic/FILE, relative to the submission's root")
+    return path
+
+
+def parse_patch(data):
+    """change.patch (diff -u's unified format) -> [(target path, [Hunk])], checked for form only."""
+    lines = split_lines(data)
+    files, k = [], 0
+    while k < len(lines):
+        line = lines[k]
+        if line.startswith(b"diff ") or line.startswith(b"index "):  # diff -r's and git's headers
+            k += 1
+            continue
+        if line.startswith(b"Only in "):
+            raise CorpusError(f"{PATCH} line {k + 1}: {show(line)}: a file that no solution has is stored "
+                              f"whole in the entry's labs/, not in {PATCH}")
+        if not (line.startswith(b"--- ") and k + 1 < len(lines) and lines[k + 1].startswith(b"+++ ")):
+            raise CorpusError(f'{PATCH} line {k + 1}: expected a "--- solutions/..." and "+++ labs/..." pair '
+                              f'(diff -u), found "{show(line)}"')
+        base = patch_path(line[4:], k + 1, "---")
+        target = checked_target(patch_path(lines[k + 1][4:], k + 2, "+++"), k + 2)
+        if base != "solutions/" + target[len("labs/"):]:
+            raise CorpusError(f'{PATCH} line {k + 1}: "--- {base}" should name the file\'s base, '
+                              f'solutions/{target[len("labs/"):]} (every change is made to a solution)')
+        if any(t == target for t, _ in files):
+            raise CorpusError(f"{PATCH} line {k + 2}: {target} is changed twice; make one diff of it")
+        k += 2
+        hunks = []
+        while k < len(lines) and lines[k].startswith(b"@@"):
+            m = re.match(rb"@@ -(\d+)(?:,(\d+))? \+(\d+)(?:,(\d+))? @@", lines[k])
+            if not m:
+                raise CorpusError(f'{PATCH} line {k + 1}: not a hunk header: "{show(lines[k])}"')
+            hunk = Hunk(len(hunks) + 1, k + 1, int(m[1]), int(m[2] if m[2] is not None else 1))
+            old_left, new_left = hunk.old_len, int(m[4] if m[4] is not None else 1)
+            k += 1
+            while old_left or new_left:
+                if k >= len(lines):
+                    raise CorpusError(f"{PATCH}: hunk {hunk.number} of {target} (line {hunk.at}) ends early: "
+                                      f"{old_left} old and {new_left} new lines missing")
+                line = lines[k]
+                # An empty line is an empty context line whose space an editor trimmed.
+                tag, text = (" ", b"\n") if line == b"\n" else (chr(line[0]), line[1:])
+                if tag not in " -+" or (tag != "+" and not old_left) or (tag != "-" and not new_left):
+                    raise CorpusError(f'{PATCH} line {k + 1}: "{show(line)}" does not fit hunk {hunk.number} of '
+                                      f"{target} (line {hunk.at}): its line counts do not match its lines")
+                hunk.lines.append((tag, text))
+                old_left -= tag != "+"
+                new_left -= tag != "-"
+                k += 1
+                while k < len(lines) and lines[k].startswith(b"\\"):  # "\ No newline at end of file"
+                    tag, text = hunk.lines[-1]
+                    hunk.lines[-1] = (tag, text[:-1] if text.endswith(b"\n") else text)
+                    k += 1
+            if all(tag == " " for tag, _ in hunk.lines):
+                raise CorpusError(f"{PATCH} line {hunk.at}: hunk {hunk.number} of {target} changes nothing")
+            if hunks and hunk.old_start < hunks[-1].old_start + hunks[-1].old_len:
+                raise CorpusError(f"{PATCH} line {hunk.at}: hunk {hunk.number} of {target} overlaps or precedes "
+                                  f"the hunk before it")
+            hunks.append(hunk)
+        if not hunks:
+            raise CorpusError(f"{PATCH} line {k}: no hunk for {target}")
+        files.append((target, hunks))
+    if not files:
+        raise CorpusError(f"{PATCH} is empty: it changes no file")
+    return files
+
+
+def stale(hunk, base_lines, start, solution):
+    """The message for a hunk whose lines are not in the solution: the first line it needs that
+    is missing where the rest of it matches best."""
+    old = hunk.old()
+    if not old:
+        return (f"stale: {PATCH} hunk {hunk.number} (line {hunk.at} of the patch) adds lines after {solution} "
+                f"line {hunk.old_start}, which is no longer there; {FIX}")
+
+    def score(p):
+        return sum(p + j < len(base_lines) and base_lines[p + j] == text for j, text in enumerate(old))
+    best = max(range(start, max(start, len(base_lines) - len(old)) + 1),
+               key=lambda p: (score(p), -abs(p - (hunk.old_start - 1))))
+    j = next(j for j, text in enumerate(old) if best + j >= len(base_lines) or base_lines[best + j] != text)
+    tags = [tag for tag, _ in hunk.lines if tag != "+"]
+    what = "changes" if tags[j] == "-" else "expects, beside its change,"
+    return (f'stale: {PATCH} hunk {hunk.number} (line {hunk.at} of the patch) {what} "{show(old[j])}" '
+            f"({solution} near line {best + j + 1}), which is no longer in the solution; {FIX}")
+
+
+def apply_hunks(base, hunks, solution, notes):
+    """base (bytes) with the hunks applied, strictly: every context and removed line exactly as in
+    the patch, at the line the patch names or, where the solution has moved, at the one place
+    further down where all of them stand together."""
+    base_lines, out, cursor = split_lines(base), [], 0
+    for hunk in hunks:
+        old = hunk.old()
+        stated = hunk.old_start - 1 if old else hunk.old_start  # -U0's insertion: after line old_start
+        if cursor <= stated <= len(base_lines) - len(old) and base_lines[stated:stated + len(old)] == old:
+            at = stated
+        else:
+            found = [p for p in range(cursor, len(base_lines) - len(old) + 1) if base_lines[p:p + len(old)] == old] \
+                if old else []
+            if not found:
+                raise CorpusError(stale(hunk, base_lines, cursor, solution))
+            if len(found) > 1:
+                raise CorpusError(f"stale: {PATCH} hunk {hunk.number} (line {hunk.at} of the patch) is no longer at "
+                                  f"{solution} line {hunk.old_start}, and its lines stand at lines "
+                                  f"{', '.join(str(p + 1) for p in found)}; {FIX}")
+            at = found[0]
+            notes.append(f"{PATCH} hunk {hunk.number} applied at {solution} line {at + 1}, not line "
+                         f"{hunk.old_start} as written (the solution moved; the patch may be made again)")
+        out += base_lines[cursor:at] + hunk.new()
+        cursor = at + len(old)
+    return b"".join(out + base_lines[cursor:])
+
+
+def apply_patch(data, solutions, notes=None):
+    """change.patch's bytes applied to the solutions in the folder `solutions`:
+    {"labs/NN-topic/FILE": the changed file's bytes}. Raises CorpusError."""
+    notes = [] if notes is None else notes
+    changed = {}
+    for target, hunks in parse_patch(data):
+        rel = target[len("labs/"):]
+        solution = "solutions/" + rel
+        full = os.path.join(solutions, *rel.split("/"))
+        if not os.path.isfile(full) or not os.path.realpath(full).startswith(os.path.realpath(solutions) + os.sep):
+            raise CorpusError(f"{PATCH} changes {target}, which has no counterpart {solution} (a file that no "
+                              f"solution has is stored whole in the entry's labs/)")
+        with open(full, "rb") as f:
+            base = f.read()
+        changed[target] = apply_hunks(base, hunks, solution, notes)
+        if changed[target] == base:
+            raise CorpusError(f"{PATCH}: the hunks for {target} leave {solution} as it is")
+    return changed
+
+
+def entry_files(name, notes=None):
+    """The files that corpus entry NAME changes, as staged: {"labs/NN-topic/FILE": bytes}, from the
+    whole files in its labs/ and its change.patch applied to solutions/ as they are now."""
+    sub = os.path.join(CORPUS, name)
+    files = {}
+    given = os.path.join(sub, "labs")
+    for folder, _, names in os.walk(given):
+        for f in names:
+            full = os.path.join(folder, f)
+            with open(full, "rb") as fh:
+                files["labs/" + os.path.relpath(full, given).replace(os.sep, "/")] = fh.read()
+    if os.path.isfile(os.path.join(sub, PATCH)):
+        with open(os.path.join(sub, PATCH), "rb") as f:
+            patched = apply_patch(f.read(), os.path.join(ROOT, "solutions"), notes)
+        for target in patched:
+            if target in files:
+                raise CorpusError(f"{target} is both stored whole and changed by {PATCH}: keep one")
+        files.update(patched)
+    return files
+
+
+def stage(name, expect, dest, notes=None):
+    """Lays entry NAME out as a submission in dest (the folder that holds labs/): every file of
+    the labs expect.json names from solutions/, then the entry's files over them."""
+    folders = [lab_folder(lab) for lab in expect["labs"]]
+    for folder in folders:
+        shutil.copytree(os.path.join(ROOT, "solutions", folder), os.path.join(dest, "labs", folder))
+    for rel, data in entry_files(name, notes).items():
+        if rel.split("/")[1] not in folders:
+            raise CorpusError(f"{rel} is in none of the labs expect.json grades ({', '.join(expect['labs'])})")
+        full = os.path.join(dest, *rel.split("/"))
+        os.makedirs(os.path.dirname(full), exist_ok=True)
+        with open(full, "wb") as f:  # a solution's file keeps its mode
+            f.write(data)
 
 
 def lab_folder(lab_id):
@@ -192,17 +423,16 @@ def main():
     ap.add_argument("--build", required=True)
     ap.add_argument("name")
     args = ap.parse_args()
-    sub = os.path.join(ROOT, "grader", "tests", "submissions", args.name)
-    with open(os.path.join(sub, "expect.json")) as f:
+    with open(os.path.join(CORPUS, args.name, "expect.json")) as f:
         expect = json.load(f)
     with tempfile.TemporaryDirectory(prefix="bumplab-corpus-") as tmp:
-        staged = os.path.join(tmp, "submission", "labs")
-        for lab in expect["labs"]:
-            folder = lab_folder(lab)
-            shutil.copytree(os.path.join(ROOT, "solutions", folder), os.path.join(staged, folder))
-        given = os.path.join(sub, "labs")
-        if os.path.isdir(given):
-            shutil.copytree(given, staged, dirs_exist_ok=True)
+        notes = []
+        try:
+            stage(args.name, expect, os.path.join(tmp, "submission"), notes)
+        except CorpusError as e:
+            sys.exit(f"run_corpus: {args.name}: {e}")
+        for note in notes:
+            print(f"run_corpus: {args.name}: {note}")
         for path, text in expect.get("extra_files", {}).items():
             dst = os.path.join(tmp, "submission", path)
             os.makedirs(os.path.dirname(dst), exist_ok=True)

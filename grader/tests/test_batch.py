@@ -28,8 +28,10 @@ import zipfile
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 LAB = "01-normalization-cubemap"
 BATCH = os.path.join(ROOT, "grader", "batch.py")
-CORPUS = os.path.join(ROOT, "grader", "tests", "submissions")
 N = 30
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.dont_write_bytecode = True
+from run_corpus import entry_files  # noqa: E402  the corpus's entries, patches applied
 
 
 def fail(msg):
@@ -47,11 +49,11 @@ def files_of(kind):
     elif kind == "stub-shader":
         sol["normalize.frag"] = read(ROOT, "labs", LAB, "normalize.frag")
     elif kind == "face-flipped":
-        sol["cubemap.cpp"] = read(CORPUS, "01-negative-y-face-flipped", "labs", LAB, "cubemap.cpp")
+        sol["cubemap.cpp"] = entry_files("01-negative-y-face-flipped")[f"labs/{LAB}/cubemap.cpp"]
     elif kind == "shader-no-expand":
-        sol["normalize.frag"] = read(CORPUS, "01-shader-no-expand", "labs", LAB, "normalize.frag")
+        sol["normalize.frag"] = entry_files("01-shader-no-expand")[f"labs/{LAB}/normalize.frag"]
     elif kind == "rounding":
-        sol["cubemap.cpp"] = read(CORPUS, "01-variant-rounding", "labs", LAB, "cubemap.cpp")
+        sol["cubemap.cpp"] = entry_files("01-variant-rounding")[f"labs/{LAB}/cubemap.cpp"]
     elif kind == "compile-error":
         sol["cubemap.cpp"] += b"\nint broken( { return 0; }\n"
     return sol

@@ -37,6 +37,9 @@ import time
 import zipfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "grader", "tests"))
+sys.dont_write_bytecode = True
+from run_corpus import entry_files  # noqa: E402  a corpus entry's files, its patch applied
 LAB = "01-normalization-cubemap"
 LIMIT = 768 * 1024 * 1024  # Gradescope's default: a container of 768 MB (Docker's 768m)
 BUDGET = 768 * 1000 * 1000  # what the measured RSS must stay under
@@ -291,7 +294,7 @@ def main():
     expect = json.loads(read(os.path.join(wrong, "expect.json")))
     cases = [
         ("reference-flat", {f: read(os.path.join(sol, f)) for f in sorted(os.listdir(sol))}, {}),
-        ("wrong-folders", {f"labs/{LAB}/cubemap.cpp": read(os.path.join(wrong, "labs", LAB, "cubemap.cpp")),
+        ("wrong-folders", {f"labs/{LAB}/cubemap.cpp": entry_files("01-negative-y-face-flipped")[f"labs/{LAB}/cubemap.cpp"],
                            f"labs/{LAB}/normalize.frag": read(os.path.join(sol, "normalize.frag")),
                            "README.md": b"my notes\n"}, {}),
         ("empty", {}, {}),

@@ -11,7 +11,8 @@ does, then use it as a student would.
    lab ("labNN:LNN.Tk ...") and each lab's among them, and nothing else failing;
 4. the solutions copied into the kit's labs/ (a student who is done): ./bumplab test passes
    and ./bumplab check gives full marks on every public self-checked test;
-5. the corpus's wrong lab 05 (grader/tests/submissions/05-no-gram-schmidt) copied in:
+5. the corpus's wrong lab 05 (grader/tests/submissions/05-no-gram-schmidt, its change.patch
+   applied to solutions/) copied in:
    ./bumplab check 05 in the kit must give every public test the status and score that the
    instructors' grader (BUILD_DIR's, with solutions/ and the hidden tests) gives it.
 
@@ -34,8 +35,11 @@ import sys
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, HERE)
 import leaks  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(HERE)), "grader", "tests"))
+import run_corpus  # noqa: E402  the corpus's entries, patches applied
 from make_kit import EXCLUDED, reference_index  # noqa: E402
 
 START = time.monotonic()
@@ -252,9 +256,13 @@ def main():
 
         # A student's mistake: the self-check in the kit (shipped data, no solutions/) must
         # give every public test the verdict and score the instructors' grading gives it.
-        wrong = os.path.join(root, "grader", "tests", "submissions", WRONG_SUBMISSION, "labs")
+        # The entry as a submission (solutions/ with its change.patch applied, run_corpus.py).
         step("%s in the kit's labs/: ./bumplab check %s, then the instructors' grade"
              % (WRONG_SUBMISSION, WRONG_SUBMISSION[:2]))
+        staged = os.path.join(work, "wrong")
+        with open(os.path.join(root, "grader", "tests", "submissions", WRONG_SUBMISSION, "expect.json")) as f:
+            run_corpus.stage(WRONG_SUBMISSION, json.load(f), staged)
+        wrong = os.path.join(staged, "labs")
         for p in files_of(wrong):
             shutil.copy(p, os.path.join(kit, "labs", os.path.relpath(p, wrong)))
         rc, out = run(["./bumplab", "check", WRONG_SUBMISSION[:2]], kit, env, os.path.join(work, "check-wrong.log"))
