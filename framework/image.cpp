@@ -2,6 +2,7 @@
 
 #include <stb_image.h>
 #include <stb_image_write.h>
+#include <zlib.h>
 
 #include <cerrno>
 #include <cstdio>
@@ -114,8 +115,49 @@ static void append_bytes(void* context, void* data, int size) {
     out->insert(out->end(), bytes, bytes + size);
 }
 
-std::vector<std::uint8_t> encode_png(const Image& img) {
+namespace {
+
+void put_u32(std::vector<std::uint8_t>& out, std::uint32_t v) {
+    for (int shift = 24; shift >= 0; shift -= 8) out.push_back(std::uint8_t(v >> shift));
+}
+
+void put_chunk(std::vector<std::uint8_t>& out, const char type[4], const std::uint8_t* data, std::size_t size) {
+    put_u32(out, std::uint32_t(size));
+    const std::size_t start = out.size();
+    out.insert(out.end(), type, type + 4);
+    out.insert(out.end(), data, data + size);
+    put_u32(out, std::uint32_t(crc32(crc32(0, nullptr, 0), out.data() + start, uInt(size + 4))));
+}
+
+// A PNG of the rows unfiltered (filter type 0), deflated by zlib at level 1 (Z_BEST_SPEED).
+std::vector<std::uint8_t> encode_png_fast(const Image& img) {
+    static const std::uint8_t color_type[] = {0, 0, 4, 2, 6};  // by channels: grey, grey+alpha, RGB, RGBA
+    const std::size_t row = std::size_t(img.width) * img.channels;
+    std::vector<std::uint8_t> raw(std::size_t(img.height) * (row + 1));
+    for (int y = 0; y < img.height; ++y) {
+        raw[y * (row + 1)] = 0;
+        std::memcpy(&raw[y * (row + 1) + 1], &img.pixels[y * row], row);
+    }
+    uLongf packed_size = compressBound(uLong(raw.size()));
+    std::vector<std::uint8_t> packed(packed_size);
+    if (compress2(packed.data(), &packed_size, raw.data(), uLong(raw.size()), Z_BEST_SPEED) != Z_OK)
+        throw Error("encode_png: zlib could not compress the image");
+    std::vector<std::uint8_t> out = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    std::vector<std::uint8_t> header;
+    put_u32(header, std::uint32_t(img.width)), put_u32(header, std::uint32_t(img.height));
+    header.insert(header.end(), {8, color_type[img.channels], 0, 0, 0});  // 8 bits, deflate, no filter set, no interlace
+    put_chunk(out, "IHDR", header.data(), header.size());
+    put_chunk(out, "IDAT", packed.data(), packed_size);
+    put_chunk(out, "IEND", nullptr, 0);
+    return out;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> encode_png(const Image& img, PngSpeed speed) {
     if (img.empty()) throw Error("encode_png: empty image");
+    if (img.channels < 1 || img.channels > 4) throw Error("encode_png: " + std::to_string(img.channels) + " channels");
+    if (speed == PngSpeed::fast) return encode_png_fast(img);
     std::vector<std::uint8_t> out;
     if (!stbi_write_png_to_func(append_bytes, &out, img.width, img.height, img.channels,
                                 img.pixels.data(), img.width * img.channels))
@@ -156,8 +198,8 @@ void write_file_atomic(const std::string& path, const void* data, std::size_t si
     }
 }
 
-void write_png(const std::string& path, const Image& img) {
-    std::vector<std::uint8_t> bytes = encode_png(img);
+void write_png(const std::string& path, const Image& img, PngSpeed speed) {
+    std::vector<std::uint8_t> bytes = encode_png(img, speed);
     write_file_atomic(path, bytes.data(), bytes.size());
 }
 

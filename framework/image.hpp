@@ -47,10 +47,15 @@ constexpr long long kMaxPngPixels = 32ll << 20;
 
 // Writes `img` as PNG through a temporary file in the same folder and a rename, so a reader
 // never sees half a file. The bytes depend only on the pixels. Throws Error on failure.
-void write_png(const std::string& path, const Image& img);
+// PngSpeed::fast: for files a program reads once (a probe's renders, the grader's report
+// images): zlib at its fastest level, about six times quicker to write than the default and
+// about 1.5 times larger; the same pixels. The default (stb's encoder) is for files people
+// keep (demos, docs/images, the shipped reference data).
+enum class PngSpeed { small, fast };
+void write_png(const std::string& path, const Image& img, PngSpeed speed = PngSpeed::small);
 
 // The PNG bytes write_png would write.
-std::vector<std::uint8_t> encode_png(const Image& img);
+std::vector<std::uint8_t> encode_png(const Image& img, PngSpeed speed = PngSpeed::small);
 
 // Builds a top-down Image from rows stored bottom-up (glReadPixels order).
 Image image_from_bottom_up(int w, int h, int channels, const std::uint8_t* data);

@@ -32,6 +32,27 @@ TEST_CASE("PNG round trip keeps every pixel, for 1, 3 and 4 channels") {
     fs::remove_all(dir);
 }
 
+TEST_CASE("PngSpeed::fast: the same pixels as the default, for 1, 3 and 4 channels, read back by stb") {
+    const fs::path dir = temp_dir();
+    for (int c : {1, 3, 4}) {
+        for (const auto [w, h] : {std::pair{1, 1}, std::pair{7, 5}, std::pair{300, 200}}) {
+            bumplab::Image img(w, h, c);
+            for (std::size_t i = 0; i < img.pixels.size(); ++i) img.pixels[i] = std::uint8_t((i * 2654435761u) >> 13);
+            const std::string path = (dir / ("fast" + std::to_string(c) + ".png")).string();
+            bumplab::write_png(path, img, bumplab::PngSpeed::fast);
+            const bumplab::Image back = bumplab::read_png(path);
+            INFO(c << " channels, " << w << "x" << h);
+            CHECK(back.width == w);
+            CHECK(back.height == h);
+            CHECK(back.channels == c);
+            CHECK(back.pixels == img.pixels);
+            // Deterministic too: the bytes depend only on the pixels.
+            CHECK(bumplab::encode_png(img, bumplab::PngSpeed::fast) == bumplab::encode_png(img, bumplab::PngSpeed::fast));
+        }
+    }
+    fs::remove_all(dir);
+}
+
 TEST_CASE("row 0 of an Image is the top row of its PNG") {
     const fs::path dir = temp_dir();
     bumplab::Image img(2, 2, 3);

@@ -202,6 +202,9 @@ ProbeRun finish_probe(const ProbeJob& job, const grader::RunResult& r, const gra
 // BUMPLAB_PROBE_BATCH=0: every case in a probe process of its own, as before batches
 // (the baseline of ./bumplab bench; the verdicts are the same).
 bool probe_batches_enabled();
+// BUMPLAB_SHADER_CACHE=0: each render case compiles its shaders itself (the scheme before the
+// batch's shader cache, grader/probe_main.cpp; ./bumplab bench's baseline).
+bool shader_cache_enabled();
 
 // Probe runs done ahead, in batches (run_batch), by their folder; a run found here is
 // not run again.

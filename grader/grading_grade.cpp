@@ -155,12 +155,12 @@ grader::Report grade(const Config& cfg, const Options& opt) {
                 r.renderer_student = student.outputs.renderer;
                 r.renderer_reference = reference.outputs.renderer;
                 const std::string base = "images/" + slug(lab.folder) + "--" + slug(t.name);
-                bumplab::write_png((out / (base + "-yours.png")).string(), s_it->second.image);
-                bumplab::write_png((out / (base + "-reference.png")).string(), r_it->second.image);
+                bumplab::write_png((out / (base + "-yours.png")).string(), s_it->second.image, bumplab::PngSpeed::fast);
+                bumplab::write_png((out / (base + "-reference.png")).string(), r_it->second.image, bumplab::PngSpeed::fast);
                 r.image_student = base + "-yours.png";
                 r.image_reference = base + "-reference.png";
                 if (!c.diff.empty()) {
-                    bumplab::write_png((out / (base + "-diff.png")).string(), c.diff);
+                    bumplab::write_png((out / (base + "-diff.png")).string(), c.diff, bumplab::PngSpeed::fast);
                     r.image_diff = base + "-diff.png";
                 }
             }
@@ -361,7 +361,11 @@ int make_reference(const Config& cfg, const fs::path& out_dir) {
                                          "check the rubric's compare spec against the probe's outputs");
                 const json& o = manifest.at("outputs").at(name);
                 kept[name] = o;
-                fs::copy_file(src / o.at("file").get<std::string>(), dst / o.at("file").get<std::string>());
+                const std::string file = o.at("file").get<std::string>();
+                if (o.value("type", "") == "png")  // the probe wrote it fast: small, for git
+                    bumplab::write_png((dst / file).string(), bumplab::read_png((src / file).string()));
+                else
+                    fs::copy_file(src / file, dst / file);
             }
             manifest["outputs"] = kept;
             // The case it answers, so that the folder says what made it (and no two are alike).

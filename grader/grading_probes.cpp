@@ -141,6 +141,11 @@ bool probe_batches_enabled() {
     return !(v && std::string(v) == "0");
 }
 
+bool shader_cache_enabled() {
+    const char* v = std::getenv("BUMPLAB_SHADER_CACHE");
+    return !(v && std::string(v) == "0");
+}
+
 ProbeRun run_probe(const Config& cfg, const ProbeJob& job, const Prefetched* done) {
     const grader::Limits lim = probe_limits(job);
     if (done) {
@@ -179,7 +184,7 @@ void run_batch(const Config& cfg, const std::vector<ProbeJob>& jobs, Prefetched&
         batch_lim.address_space_bytes = std::max(batch_lim.address_space_bytes, lim.address_space_bytes);
         batch_lim.idle_seconds = std::max(batch_lim.idle_seconds, lim.wall_seconds + 5);
     }
-    const std::string batch = st.view->text("batch.json", json{{"cases", cases}}.dump());
+    const std::string batch = st.view->text("batch.json", json{{"cases", cases}, {"shader_cache", shader_cache_enabled()}}.dump());
     auto finished = [&] {
         long n = 0;
         std::error_code ec;

@@ -17,6 +17,7 @@
 #include <cstring>
 #include <cstdlib>
 #include <fcntl.h>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sched.h>
@@ -115,6 +116,13 @@ bool forbid_new_processes() {
     return ok;
 }
 
+// Whether DIR/case.json is a render case (one that draws with Mesa).
+bool is_render_case(const std::string& case_path) {
+    std::ifstream in(case_path);
+    const nlohmann::json c = nlohmann::json::parse(in, nullptr, false);
+    return !c.is_discarded() && c.is_object() && c.value("kind", "") == "render";
+}
+
 void lower_limit(int resource, double value) {
     struct rlimit r;
     if (getrlimit(resource, &r) != 0) return;
@@ -142,8 +150,26 @@ int run_batch(const std::string& batch_path) {
         return 2;
     }
     std::cout.flush(), std::cerr.flush(), std::fflush(nullptr);
+    // Mesa's shader cache, for the render cases: the first that ends well leaves its cache as
+    // the batch's template, and each later one starts from a fresh copy of it in its own
+    // folder, so its shaders are not compiled again (most of a render's CPU) and nothing it
+    // writes reaches another case. The batch is one tree's (the reference's or a submission's,
+    // never both), so a case reads only what its own tree compiled. Removed at the end: the
+    // grader keeps run folders (the reference cache), not their shader caches.
+    std::string shader_template;
+    std::vector<std::string> shader_caches;
+    const bool shader_cache = batch.value("shader_cache", true);  // BUMPLAB_SHADER_CACHE=0: off
     for (const auto& entry : batch.at("cases")) {
         const std::string dir = entry.at("dir");
+        const bool render = shader_cache && is_render_case(dir + "/case.json");
+        const std::string cache = dir + "/shader-cache";
+        if (render) {
+            std::error_code ec;
+            std::filesystem::remove_all(cache, ec);
+            if (!shader_template.empty())
+                std::filesystem::copy(shader_template, cache, std::filesystem::copy_options::recursive, ec);
+            shader_caches.push_back(cache);
+        }
         const double cpu = entry.value("cpu_seconds", 10.0), wall = entry.value("wall_seconds", 20.0);
         const double memory = entry.value("memory_bytes", 2.0 * (1 << 30));
         const auto start = std::chrono::steady_clock::now();
@@ -160,6 +186,10 @@ int run_batch(const std::string& batch_path) {
             dup2(log, 1), dup2(log, 2);
             lower_limit(RLIMIT_CPU, std::ceil(cpu));  // as run() sets them for a probe of its own
             lower_limit(RLIMIT_AS, memory);
+            if (render) {
+                setenv("MESA_SHADER_CACHE_DISABLE", "false", 1);
+                setenv("MESA_SHADER_CACHE_DIR", cache.c_str(), 1);
+            }
             if (!forbid_new_processes()) _exit(126);
             const int code = run_case("case.json", "out");
             // _exit: the libraries' static destructors (LLVM's are many) would cost more than
@@ -191,6 +221,13 @@ int run_batch(const std::string& batch_path) {
                                    {"wall_timeout", timed_out}};
         const std::string text = st.dump();
         bumplab::write_file_atomic(dir + "/status.json", text.data(), text.size());
+        if (render && shader_template.empty() && !timed_out && WIFEXITED(status) && WEXITSTATUS(status) == 0 &&
+            std::filesystem::is_directory(cache))
+            shader_template = cache;
+    }
+    for (const auto& cache : shader_caches) {
+        std::error_code ec;
+        std::filesystem::remove_all(cache, ec);
     }
     return 0;
 }
