@@ -2,8 +2,10 @@
 and a student's self-check after an edit.
 
 Figures (docs/performance.md):
-  grading 1 full submission, warm, --jobs 2      target <= 5 s; baseline: every case in a
-                                                 probe process of its own (BUMPLAB_PROBE_BATCH=0)
+  grading 1 full submission, warm, --jobs 2      target <= 5 s; baselines, interleaved: each render
+                                                 case compiling its shaders (BUMPLAB_SHADER_CACHE=0),
+                                                 and (full run) every case in a probe process of
+                                                 its own (BUMPLAB_PROBE_BATCH=0)
   grading ... stage NAME                          where the time went (OUT/timings.json)
   grading 1 full submission, cold reference cache the reference's probes run too
   grading a class of 100, --jobs 2                target <= 360 s (full run only, like the cold
@@ -80,16 +82,24 @@ def main():
         out = os.path.join(tmp, "out")
         grader(build, "grade", sub, "--out", out, "--jobs", "2")  # warms the reference cache
         runs = 1 if args.quick else 3
-        warm = [grader(build, "grade", sub, "--out", out, "--jobs", "2") for _ in range(runs)]
+        load_before = os.getloadavg()[0]
+        # Interleaved, so that the machine's drift falls on both: this scheme, and each render
+        # case compiling its shaders itself (BUMPLAB_SHADER_CACHE=0, the scheme before).
+        warm, no_cache = [], []
+        uncached_env = dict(os.environ, BUMPLAB_SHADER_CACHE="0")
+        for _ in range(runs):
+            warm.append(grader(build, "grade", sub, "--out", out, "--jobs", "2"))
+            no_cache.append(grader(build, "grade", sub, "--out", out + "-nocache", "--jobs", "2", env=uncached_env))
         stages = json.load(open(os.path.join(out, "timings.json")))
-        baseline = None
+        baseline = f"shaders compiled in every render case {fmt(statistics.median(no_cache))} s"
         if not args.quick:
-            base_env = dict(os.environ, BUMPLAB_PROBE_BATCH="0")
+            base_env = dict(os.environ, BUMPLAB_PROBE_BATCH="0", BUMPLAB_SHADER_CACHE="0")
             base = [grader(build, "grade", sub, "--out", out + "-base", "--jobs", "2", env=base_env) for _ in range(runs)]
-            baseline = f"one probe process per case {fmt(statistics.median(base))} s"
+            baseline += f"; one probe process per case {fmt(statistics.median(base))} s"
+        load = f"load {load_before:.1f} -> {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs"
         row("grading 1 full submission, warm, --jobs 2", statistics.median(warm), "s", "<= 5", baseline,
-            f"6 labs, 90 tests; median of {runs}; {stages['cases_in_batches']} cases in "
-            f"{stages['probe_batches']} probe processes (baseline: 90 processes)")
+            f"6 labs, {stages['cases_in_batches'] + stages.get('cases_alone', 0)} probe cases; median of {runs}; "
+            f"{stages['cases_in_batches']} cases in {stages['probe_batches']} probe processes; {load}")
         for stage, seconds in sorted(stages["seconds"].items()):
             row(f"grading 1 full submission, stage {stage}", seconds, "s",
                 note="labs are graded two at a time, so the lab stages overlap")
@@ -119,16 +129,30 @@ def slow_parts(build, tmp, sub, out):
         overlay = wrong[i % len(wrong)] if wrong and i % 4 else None
         src = submission_from(tmp, f"src-{i:03d}", overlay)
         os.rename(src, os.path.join(klass, f"student-{i:03d}"))
-    start = time.monotonic()
-    r = subprocess.run([sys.executable, os.path.join(ROOT, "grader", "batch.py"), "--build", build, "grade", klass,
-                        "--out", os.path.join(tmp, "class-out"), "--jobs", "2"],
-                       stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    seconds = time.monotonic() - start
-    if r.returncode not in (0, 1):
-        log(r.stderr[-3000:])
-        raise SystemExit(f"grading.py: grade-batch exited with {r.returncode}")
+    def batch(folder, out_name, env=None):
+        start = time.monotonic()
+        r = subprocess.run([sys.executable, os.path.join(ROOT, "grader", "batch.py"), "--build", build, "grade", folder,
+                            "--out", os.path.join(tmp, out_name), "--jobs", "2"],
+                           stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=env)
+        if r.returncode not in (0, 1):
+            log(r.stderr[-3000:])
+            raise SystemExit(f"grading.py: grade-batch exited with {r.returncode}")
+        return time.monotonic() - start
+
+    load_before = os.getloadavg()[0]
+    seconds = batch(klass, "class-out")
+    # The baseline in the same run, on a fifth of the class (a whole second class would take
+    # a quarter of an hour): the first 20 submissions with the shader cache off.
+    fifth = os.path.join(tmp, "class-fifth")
+    os.makedirs(fifth)
+    for name in sorted(os.listdir(klass))[:20]:
+        shutil.copytree(os.path.join(klass, name), os.path.join(fifth, name))
+    base = batch(fifth, "class-fifth-out", dict(os.environ, BUMPLAB_SHADER_CACHE="0"))
+    load = f"load {load_before:.1f} -> {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs"
     row("grading a class of 100 full submissions, --jobs 2", seconds, "s", "<= 360",
-        note=f"{n} submissions; 3 of 4 have one corpus mistake (grader/tests/submissions)")
+        f"shaders compiled in every render case: {fmt(base / 20)} s a submission on 20 of them, "
+        f"against {fmt(seconds / n)} s here",
+        f"{n} submissions; 3 of 4 have one corpus mistake (grader/tests/submissions); {load}")
 
 
 def check_after_edit(build, runs):
