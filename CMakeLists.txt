@@ -15,6 +15,26 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
+# ccache, where it is installed (./bumplab test installs it): the student kit's test and the
+# Gradescope test build copies of this tree, which compile the same sources again and hit the
+# cache the main build filled (they set BUMPLAB_CCACHE_DIR to it; by default the cache is
+# build/ccache). Paths under the tree are made relative (CCACHE_BASEDIR), so a copy of the tree
+# elsewhere, built in its own build/, gets the same compiler commands. -DBUMPLAB_CCACHE=OFF
+# compiles without it.
+option(BUMPLAB_CCACHE "compile through ccache where it is installed" ON)
+find_program(BUMPLAB_CCACHE_PROGRAM ccache)
+if(BUMPLAB_CCACHE AND BUMPLAB_CCACHE_PROGRAM)
+  if(DEFINED ENV{BUMPLAB_CCACHE_DIR} AND NOT "$ENV{BUMPLAB_CCACHE_DIR}" STREQUAL "")
+    set(BUMPLAB_CCACHE_DIR "$ENV{BUMPLAB_CCACHE_DIR}" CACHE PATH "ccache's folder" FORCE)
+  elseif(NOT BUMPLAB_CCACHE_DIR)
+    set(BUMPLAB_CCACHE_DIR "${CMAKE_BINARY_DIR}/ccache" CACHE PATH "ccache's folder")
+  endif()
+  foreach(lang C CXX)
+    set(CMAKE_${lang}_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_DIR=${BUMPLAB_CCACHE_DIR}
+        CCACHE_BASEDIR=${CMAKE_SOURCE_DIR} CCACHE_NOHASHDIR=1 CCACHE_MAXSIZE=2G ${BUMPLAB_CCACHE_PROGRAM})
+  endforeach()
+endif()
+
 find_package(PkgConfig REQUIRED)
 find_package(glfw3 3.3 REQUIRED)
 find_package(glm REQUIRED)

@@ -4,11 +4,14 @@
 # reference (full marks), a wrong submission of the corpus (its failing tests), an empty one,
 # garbage and a grader out of time (a valid results.json each), each run in a 768 MiB memory
 # cgroup where the machine allows one, its peak memory measured and printed.
-# It builds the grader once more (about 2 minutes of the 2-core machine's time).
+# It builds the grader once more (about 2 minutes of the 2-core machine's time without ccache).
 if(BUMPLAB_HAVE_SOLUTIONS)
   find_package(Python3 COMPONENTS Interpreter REQUIRED)
   add_test(NAME "gradescope autograder in a fake /autograder"
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tools/gradescope/test_gradescope.py
             --work ${CMAKE_BINARY_DIR}/gradescope-test)
-  set_tests_properties("gradescope autograder in a fake /autograder" PROPERTIES TIMEOUT 600)
+  # Its setup.sh's build compiles through the main build's ccache where there is one
+  # (CMakeLists.txt): the zip's sources are the tree's.
+  set_tests_properties("gradescope autograder in a fake /autograder" PROPERTIES TIMEOUT 600
+    ENVIRONMENT "BUMPLAB_CCACHE_DIR=${BUMPLAB_CCACHE_DIR}")
 endif()

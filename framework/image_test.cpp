@@ -35,7 +35,8 @@ TEST_CASE("PNG round trip keeps every pixel, for 1, 3 and 4 channels") {
 TEST_CASE("PngSpeed::fast: the same pixels as the default, for 1, 3 and 4 channels, read back by stb") {
     const fs::path dir = temp_dir();
     for (int c : {1, 3, 4}) {
-        for (const auto [w, h] : {std::pair{1, 1}, std::pair{7, 5}, std::pair{300, 200}}) {
+        for (const auto& size : {std::pair{1, 1}, std::pair{7, 5}, std::pair{300, 200}}) {
+            const int w = size.first, h = size.second;  // not a structured binding: INFO captures them
             bumplab::Image img(w, h, c);
             for (std::size_t i = 0; i < img.pixels.size(); ++i) img.pixels[i] = std::uint8_t((i * 2654435761u) >> 13);
             const std::string path = (dir / ("fast" + std::to_string(c) + ".png")).string();

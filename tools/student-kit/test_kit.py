@@ -16,7 +16,10 @@ does, then use it as a student would.
    ./bumplab check 05 in the kit must give every public test the status and score that the
    instructors' grader (BUILD_DIR's, with solutions/ and the hidden tests) gives it.
 
-Usage: test_kit.py --root SOURCE_DIR --build BUILD_DIR --work DIR [--quick-build] [--keep]. --quick-build
+Usage: test_kit.py --root SOURCE_DIR --build BUILD_DIR --work DIR [--ccache-dir DIR --build-type T]
+[--quick-build] [--keep]. --ccache-dir: the main build's ccache folder (CMakeLists.txt); the kit is
+configured with the main build's type and compiles through that cache, so that only what differs
+from the main tree is compiled (the counts are printed). Without it (no ccache), --quick-build
 configures the kit's build folder before ./bumplab does, without optimisation
 (CMAKE_BUILD_TYPE=None, -DNDEBUG as in Release): about a third less compile time than the
 Release build a student's ./bumplab makes, with the same sources, targets and tests (the
@@ -169,6 +172,18 @@ def check_contents(root, kit):
     return self_checked
 
 
+def ccache_counts(ccache, cache_dir):
+    """ccache's counters for the folder (--print-stats: name and count, a tab between)."""
+    r = subprocess.run([ccache, "--print-stats"], env=dict(os.environ, CCACHE_DIR=cache_dir),
+                       stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    counts = {}
+    for line in r.stdout.splitlines():
+        name, _, value = line.partition("\t")
+        if value.strip().isdigit():
+            counts[name] = int(value)
+    return counts
+
+
 def failed_tests(ctest_output):
     part = ctest_output.split("The following tests FAILED:", 1)
     if len(part) < 2:
@@ -182,6 +197,8 @@ def main():
     ap.add_argument("--build", required=True, help="the instructors' build folder (its grader)")
     ap.add_argument("--work", required=True)
     ap.add_argument("--quick-build", action="store_true")
+    ap.add_argument("--ccache-dir", default="", help="the main build's ccache folder: the kit's build uses it")
+    ap.add_argument("--build-type", default="Release", help="with --ccache-dir: the main build's CMAKE_BUILD_TYPE")
     ap.add_argument("--keep", action="store_true")
     args = ap.parse_args()
     root = os.path.realpath(args.root)
@@ -202,7 +219,18 @@ def main():
         step("checking what it holds")
         self_checked = check_contents(root, kit)
 
-        if args.quick_build:
+        ccache = shutil.which("ccache") if args.ccache_dir else None
+        if ccache:
+            # The main build's cache and flags: the kit's sources that are the tree's compile
+            # to what the main build made, and only what differs is compiled.
+            env["BUMPLAB_CCACHE_DIR"] = args.ccache_dir
+            step("configuring the kit's build like the main build's, with its ccache (%s)" % args.build_type)
+            rc, out = run(["cmake", "-S", kit, "-B", env["BUMPLAB_BUILD_DIR"], "-G", "Ninja",
+                           "-DCMAKE_BUILD_TYPE=" + args.build_type], kit, env, os.path.join(work, "configure.log"))
+            if rc != 0:
+                raise Failed("configuring the kit failed (%d):\n%s" % (rc, tail(out)))
+            before = ccache_counts(ccache, args.ccache_dir)
+        elif args.quick_build:
             step("configuring the kit's build without optimisation (--quick-build)")
             rc, out = run(["cmake", "-S", kit, "-B", env["BUMPLAB_BUILD_DIR"], "-G", "Ninja",
                            "-DCMAKE_BUILD_TYPE=None", "-DCMAKE_C_FLAGS=-DNDEBUG", "-DCMAKE_CXX_FLAGS=-DNDEBUG"],
@@ -224,6 +252,11 @@ def main():
         if missing:
             raise Failed("with the stubs no test of %s fails" % ", ".join(missing))
         print("stubs: %d task tests fail, of labs %s" % (len(failed), " ".join(l[:2] for l in labs)))
+        if ccache:
+            after = ccache_counts(ccache, args.ccache_dir)
+            hits = sum(after.get(k, 0) - before.get(k, 0) for k in ("direct_cache_hit", "preprocessed_cache_hit"))
+            misses = after.get("cache_miss", 0) - before.get("cache_miss", 0)
+            print("the kit's build: %d compiles from the main build's cache, %d compiled" % (hits, misses))
 
         step("the solutions copied into labs/; ./bumplab test")
         sol = os.path.join(root, "solutions")
