@@ -71,7 +71,8 @@ add_library(san_core STATIC
   ${SRC}/framework/camera.cpp ${SRC}/framework/options.cpp
   ${SRC}/framework/meshio.cpp third_party_stb.cpp third_party_tinyobj.cpp third_party_tinygltf.cpp)
 target_include_directories(san_core PUBLIC ${SRC} ${STB_INCLUDE_DIRS} ${TINYOBJ_INCLUDE} ${TINYGLTF_INCLUDE})
-target_link_libraries(san_core PUBLIC glm::glm nlohmann_json::nlohmann_json)
+find_package(ZLIB REQUIRED)  # image.cpp's fast PNG writer
+target_link_libraries(san_core PUBLIC glm::glm nlohmann_json::nlohmann_json ZLIB::ZLIB)
 target_compile_options(san_core PRIVATE ${instrument})
 
 enable_testing()
