@@ -39,6 +39,7 @@ find_package(PkgConfig REQUIRED)
 find_package(glfw3 3.3 REQUIRED)
 find_package(glm REQUIRED)
 find_package(doctest REQUIRED)
+find_package(ZLIB REQUIRED)  # the framework's fast PNG writer; the grader links it into lab code
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 # The probes' system call filter (grader/probe_launcher.cpp).
 pkg_check_modules(SECCOMP REQUIRED IMPORTED_TARGET libseccomp)

@@ -21,7 +21,7 @@ add_library(bumplab_core STATIC
   options.cpp
   pick.cpp)
 target_include_directories(bumplab_core PUBLIC ${CMAKE_SOURCE_DIR})
-find_package(ZLIB REQUIRED)  # the fast PNG writer (image.hpp, PngSpeed::fast)
+# ZLIB (CMakeLists.txt): the fast PNG writer (image.hpp, PngSpeed::fast).
 target_link_libraries(bumplab_core PUBLIC glm::glm PRIVATE PkgConfig::STB ZLIB::ZLIB)
 target_compile_options(bumplab_core PRIVATE -Wall -Wextra)
 # The grader links it into each lab's shared library (see cmake/AddLab.cmake).

@@ -59,11 +59,20 @@ foreach(folder ${labs})
   list(APPEND lab_entries "    {\"folder\": \"${folder}\", \"id\": \"${nn}\", \"files\": [${files_json}], \"uses\": [${uses_json}], \"scene_dir\": \"${dir}\", \"probe\": \"$<TARGET_FILE:lab${nn}_probe>\", \"probe_lib\": \"$<TARGET_FILE:lab${nn}_probe_lib>\"}")
 endforeach()
 list(JOIN lab_entries ",\n" labs_json)
+# What libbumplab_core.a needs, linked into every student library the grader compiles (so the
+# library names its own dependencies, not relying on the probe to have loaded them): stb, zlib.
+set(core_link "")
+foreach(lib ${STB_LIBRARIES})
+  list(APPEND core_link "\"-l${lib}\"")
+endforeach()
+list(APPEND core_link "\"$<TARGET_LINKER_FILE:ZLIB::ZLIB>\"")
+list(JOIN core_link ", " core_link_json)
 file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/grader/config.json CONTENT "{
   \"source_dir\": \"${CMAKE_SOURCE_DIR}\",
   \"build_dir\": \"${CMAKE_BINARY_DIR}\",
   \"cxx\": \"${CMAKE_CXX_COMPILER}\",
   \"core_lib\": \"$<TARGET_FILE:bumplab_core>\",
+  \"core_link\": [${core_link_json}],
   \"pch\": \"${pch_dir}/student_pch.hpp\",
   \"include_dirs\": [\"${CMAKE_SOURCE_DIR}\", \"${CMAKE_SOURCE_DIR}/scenes\"],
   \"solution_lib_dir\": \"${CMAKE_BINARY_DIR}/grader/lib/solution\",

@@ -159,6 +159,7 @@ Stage stage_and_compile(const Config& cfg, const std::vector<LabInfo>& labs, con
                 cmd.push_back(place);
             }
         cmd.push_back(view.file("lib/libbumplab_core.a", cfg.core_lib));
+        for (const auto& l : cfg.core_link) cmd.push_back(l);
         // The library is built in a folder of this lab's own (the only one the compile may
         // write) and moved into lib/ afterwards.
         const fs::path build_dir = work / ("build-" + lab.id), library = "liblab" + lab.id + "_code.so";
