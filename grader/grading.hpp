@@ -240,8 +240,10 @@ std::string build_identity(const Config& cfg, const LabInfo& lab);
 // distinct probe case of the self-checked tests, named by the case's hash (shipped_key), with
 // only the outputs their comparisons read; index.json maps each test to its folder.
 std::string shipped_key(const RubricTest& t);
-// The folder of a test's data under DIR/LAB, from DIR/index.json; "" when it has none.
-std::string shipped_folder(const fs::path& dir, const LabInfo& lab, const RubricTest& t);
+// DIR/index.json, parsed; null when it is missing or not JSON (every test then has no data).
+json shipped_index(const fs::path& dir);
+// The folder of a test's data under DIR/LAB, from the index; "" when it has none.
+std::string shipped_folder(const json& index, const LabInfo& lab, const RubricTest& t);
 
 // The reference outputs of one test: from the shipped data (check), or computed from
 // solutions/ and cached by a hash of the solution files, the probe and its scenes' files, the
@@ -250,6 +252,7 @@ struct Reference {
     const Config& cfg;
     fs::path shipped;  // non-empty: use grader/reference data only
     fs::path cache;
+    json index = shipped.empty() ? json() : shipped_index(shipped);  // read once, before the threads
 
     // The cache entry of a test's reference run (its key: the renderer, the probe and what it
     // loads and reads (build_identity), the case, the solution's files and the inputs' bytes).
@@ -275,7 +278,7 @@ struct Reference {
                  const Prefetched* done = nullptr) {
         if (!shipped.empty()) {
             ProbeRun pr;
-            const std::string folder = shipped_folder(shipped, lab, t);
+            const std::string folder = shipped_folder(index, lab, t);
             pr.dir = shipped / lab.folder / folder;
             pr.outputs = folder.empty() ? grader::ProbeOutputs{{}, "grader/reference/index.json has no entry for this test's case", ""}
                                         : grader::read_outputs((pr.dir / "out").string());

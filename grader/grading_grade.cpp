@@ -297,11 +297,18 @@ std::string shipped_key(const RubricTest& t) {
     return "case-" + hex(fnv(t.spec.at("case").dump()));
 }
 
-std::string shipped_folder(const fs::path& dir, const LabInfo& lab, const RubricTest& t) {
-    // Read per test: a small file, and a self-check's only. A folder name that is not one
-    // make_reference writes (a path, a dot), or not this case's, counts as no entry.
+json shipped_index(const fs::path& dir) {
     try {
-        const json index = json::parse(read_file(dir / "index.json"));
+        return json::parse(read_file(dir / "index.json"));
+    } catch (const std::exception&) {
+        return json();
+    }
+}
+
+std::string shipped_folder(const json& index, const LabInfo& lab, const RubricTest& t) {
+    // A folder name that is not one make_reference writes (a path, a dot), or not this case's,
+    // counts as no entry.
+    try {
         const json& labs = index.at("labs");
         if (!labs.contains(lab.folder) || !labs.at(lab.folder).contains(t.name)) return "";
         const std::string folder = labs.at(lab.folder).at(t.name).get<std::string>();
@@ -333,25 +340,29 @@ int make_reference(const Config& cfg, const fs::path& out_dir) {
                   {"labs", json::object()}};
     for (const auto& lab : cfg.labs) {
         index["labs"][lab.folder] = json::object();
-        std::map<std::string, std::set<std::string>> reads;  // folder -> the outputs read
-        std::map<std::string, ProbeRun> runs;                // folder -> its reference run
-        std::map<std::string, json> cases;                   // folder -> the case it answers
+        struct Shipped {
+            ProbeRun run;                 // the case's reference run, made for its first test
+            json case_spec;               // the case it answers
+            std::set<std::string> reads;  // the outputs its tests' comparisons read
+        };
+        std::map<std::string, Shipped> folders_of_lab;  // by shipped_key
         for (const auto& t : load_rubric(cfg, lab)) {
             if (!self_checkable(t)) continue;
             const std::string key = shipped_key(t);
             index["labs"][lab.folder][t.name] = key;
-            const auto wanted = grader::reference_outputs_read(t.spec.at("compare"));
-            reads[key].insert(wanted.begin(), wanted.end());
-            if (!runs.count(key)) {
-                ProbeRun pr = ref.get(lab, t, {});
-                if (!pr.ok) throw bumplab::Error(lab.folder + ": " + t.name + ": " + pr.verdict);
-                runs[key] = pr;
-                cases[key] = t.spec.at("case");
+            auto [it, first] = folders_of_lab.try_emplace(key);
+            if (first) {
+                it->second.run = ref.get(lab, t, {});
+                if (!it->second.run.ok) throw bumplab::Error(lab.folder + ": " + t.name + ": " + it->second.run.verdict);
+                it->second.case_spec = t.spec.at("case");
             }
+            const auto wanted = grader::reference_outputs_read(t.spec.at("compare"));
+            it->second.reads.insert(wanted.begin(), wanted.end());
             ++tests;
         }
-        for (const auto& [key, names] : reads) {
-            const fs::path src = runs.at(key).dir / "out", dst = tmp / lab.folder / key / "out";
+        for (const auto& [key, shipped] : folders_of_lab) {
+            const std::set<std::string>& names = shipped.reads;
+            const fs::path src = shipped.run.dir / "out", dst = tmp / lab.folder / key / "out";
             fs::create_directories(dst);
             json manifest = json::parse(read_file(src / "manifest.json"));
             json kept = json::object();
@@ -369,7 +380,7 @@ int make_reference(const Config& cfg, const fs::path& out_dir) {
             }
             manifest["outputs"] = kept;
             // The case it answers, so that the folder says what made it (and no two are alike).
-            manifest["case"] = cases.at(key);
+            manifest["case"] = shipped.case_spec;
             manifest["lab"] = lab.folder;
             write_text(dst / "manifest.json", manifest.dump(1) + "\n");
             ++folders;
