@@ -192,6 +192,12 @@ void run_batch(const Config& cfg, const std::vector<ProbeJob>& jobs, Prefetched&
         return n;
     };
     grader::run({st.probe, "--batch", batch}, st.dirs[0], st.env, batch_lim, st.view->jail(st.untrusted), finished);
+    // The cases' shader caches (grader/probe_main.cpp) are gone too when the batch died before
+    // removing them: a run folder kept (the reference cache) keeps its outputs only.
+    for (const ProbeJob& job : jobs) {
+        std::error_code ec;
+        fs::remove_all(job.dir / "shader-cache", ec);  // a link is removed, not followed
+    }
     {
         std::lock_guard<std::mutex> lock(timings.mutex);
         timings.batches += 1;

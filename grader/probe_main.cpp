@@ -152,10 +152,12 @@ int run_batch(const std::string& batch_path) {
     std::cout.flush(), std::cerr.flush(), std::fflush(nullptr);
     // Mesa's shader cache, for the render cases: the first that ends well leaves its cache as
     // the batch's template, and each later one starts from a fresh copy of it in its own
-    // folder, so its shaders are not compiled again (most of a render's CPU) and nothing it
-    // writes reaches another case. The batch is one tree's (the reference's or a submission's,
-    // never both), so a case reads only what its own tree compiled. Removed at the end: the
-    // grader keeps run folders (the reference cache), not their shader caches.
+    // folder, so its shaders are not compiled again (most of a render's CPU) and what it writes
+    // into its own cache reaches no later case. The batch is one tree's (the reference's or a
+    // submission's, never both), so a case reads only what its own tree compiled: the batch's
+    // jail lets its cases reach each other's folders anyway, so the cache gives the tree's code
+    // no reach it did not have. Removed at the end (and by the grader after the batch): run
+    // folders are kept (the reference cache), their shader caches are not.
     std::string shader_template;
     std::vector<std::string> shader_caches;
     const bool shader_cache = batch.value("shader_cache", true);  // BUMPLAB_SHADER_CACHE=0: off
