@@ -67,12 +67,22 @@ foreach(lib ${STB_LIBRARIES})
 endforeach()
 list(APPEND core_link "\"$<TARGET_LINKER_FILE:ZLIB::ZLIB>\"")
 list(JOIN core_link ", " core_link_json)
+# The linker of those libraries: gold where it links (binutils' on Debian 12, binutils-gold
+# from 13 on), three times faster than ld.bfd for a lab's library (0.05 against 0.16 s,
+# docs/performance.md); else the compiler's default.
+include(CheckLinkerFlag)
+check_linker_flag(CXX "-fuse-ld=gold" BUMPLAB_GOLD_LINKS)
+set(student_link_flags "")
+if(BUMPLAB_GOLD_LINKS)
+  set(student_link_flags "\"-fuse-ld=gold\"")
+endif()
 file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/grader/config.json CONTENT "{
   \"source_dir\": \"${CMAKE_SOURCE_DIR}\",
   \"build_dir\": \"${CMAKE_BINARY_DIR}\",
   \"cxx\": \"${CMAKE_CXX_COMPILER}\",
   \"core_lib\": \"$<TARGET_FILE:bumplab_core>\",
   \"core_link\": [${core_link_json}],
+  \"link_flags\": [${student_link_flags}],
   \"pch\": \"${pch_dir}/student_pch.hpp\",
   \"include_dirs\": [\"${CMAKE_SOURCE_DIR}\", \"${CMAKE_SOURCE_DIR}/scenes\"],
   \"solution_lib_dir\": \"${CMAKE_BINARY_DIR}/grader/lib/solution\",

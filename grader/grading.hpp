@@ -52,6 +52,7 @@ struct LabInfo {
 struct Config {
     std::string source_dir, build_dir, cxx, core_lib, solution_lib_dir, student_lib_dir, rubric_dir;
     std::vector<std::string> core_link;  // what core_lib needs, after it on the link line (-lstb, libz)
+    std::vector<std::string> link_flags;  // the linker to use (-fuse-ld=gold where it works)
     std::string pch;  // grader/student_pch.hpp as built, with its .gch beside it (empty: none)
     std::vector<std::string> include_dirs;
     std::vector<LabInfo> labs;

@@ -31,6 +31,7 @@ Config load_config(const std::string& path) {
     c.source_dir = j.at("source_dir"), c.build_dir = j.at("build_dir"), c.cxx = j.at("cxx");
     c.core_lib = j.at("core_lib"), c.solution_lib_dir = j.at("solution_lib_dir");
     c.core_link = j.value("core_link", std::vector<std::string>{});
+    c.link_flags = j.value("link_flags", std::vector<std::string>{});
     c.pch = j.value("pch", "");
     if (!c.pch.empty() && !fs::exists(c.pch + ".gch")) c.pch.clear();
     c.student_lib_dir = j.at("student_lib_dir"), c.rubric_dir = j.at("rubric_dir");

@@ -139,6 +139,7 @@ Stage stage_and_compile(const Config& cfg, const std::vector<LabInfo>& labs, con
                                     ? cfg.cxx
                                     : view.file("bin/" + fs::path(cfg.cxx).filename().string(), cfg.cxx);
         std::vector<std::string> cmd = {cxx, "-std=c++17", "-O1", "-fPIC", "-shared", "-fdiagnostics-color=never"};
+        cmd.insert(cmd.end(), cfg.link_flags.begin(), cfg.link_flags.end());
         // The precompiled common headers (grader/student_pch.hpp); -Winvalid-pch says so if
         // GCC cannot use them, and the compile goes on without.
         if (!cfg.pch.empty()) {
