@@ -78,13 +78,42 @@ grader::Report grade(const Config& cfg, const Options& opt) {
         };
         // The run that is judged: the submission's code, or for a test run "with the
         // reference", the reference's code on the submission's data.
+        // Tests that run the same case on the same code (the same case and "run_with": several
+        // comparisons of one run's outputs) share one run, in the first such test's folder.
+        std::map<std::string, std::string> run_folder;  // test name -> the folder of its run
+        {
+            std::map<std::string, std::string> first;  // run_with + case -> folder
+            for (const RubricTest& t : tests)
+                run_folder[t.name] = first.emplace(t.run_with + "\n" + t.spec.at("case").dump(), slug(t.name)).first->second;
+        }
         auto student_job = [&](const RubricTest& t, const std::map<std::string, std::string>& inputs) {
-            const fs::path dir = work / "runs" / lab.folder / slug(t.name);
+            const fs::path dir = work / "runs" / lab.folder / run_folder.at(t.name);
             if (t.run_with == "reference")
                 return ProbeJob{&lab, t.spec.at("case"), cfg.source_dir + "/solutions/" + lab.folder, {cfg.solution_lib_dir}, inputs, dir, {}};
             return ProbeJob{&lab, t.spec.at("case"), (work / "labs" / lab.folder).string(), student_libs, inputs, dir, {}, true};
         };
         Prefetched done;  // this wave's runs, made ahead in batches
+        // A run that two tests share is made once: the second test waits for the first's.
+        std::map<std::string, std::shared_future<ProbeRun>> shared_runs;  // by folder, under `mutex`
+        auto run_once = [&](const ProbeJob& job) {
+            std::promise<ProbeRun> promise;
+            std::shared_future<ProbeRun> result;
+            bool mine = false;
+            {
+                std::lock_guard<std::mutex> lock(mutex);
+                auto [it, added] = shared_runs.emplace(job.dir.string(), std::shared_future<ProbeRun>{});
+                if (added) it->second = promise.get_future().share();
+                result = it->second, mine = added;
+            }
+            if (mine) {
+                try {
+                    promise.set_value(run_probe(cfg, job, &done));
+                } catch (...) {
+                    promise.set_exception(std::current_exception());
+                }
+            }
+            return result.get();
+        };
         auto grade_test = [&](const RubricTest& t) -> grader::TestResult {
             grader::TestResult r;
             r.name = t.name, r.lab = lab.folder, r.max_score = t.points, r.visibility = t.visibility;
@@ -118,7 +147,7 @@ grader::Report grade(const Config& cfg, const Options& opt) {
                     return r;
                 }
             }
-            student = run_probe(cfg, student_job(t, inputs), &done);
+            student = run_once(student_job(t, inputs));
             publish(student_runs, t.name, student);
             if (!student.ok) {
                 r.verdict = student.verdict;
@@ -203,7 +232,10 @@ grader::Report grade(const Config& cfg, const Options& opt) {
                     const auto ref_inputs = by_reference ? std::map<std::string, std::string>{} : inputs;
                     if (ref.needs_run(lab, t, ref_inputs)) reference_jobs.push_back(ref.job(lab, t, ref_inputs));
                     if (st.compile_error.count(lab.folder) && !by_reference) continue;
-                    (by_reference ? by_reference_jobs : student_jobs).push_back(student_job(t, inputs));
+                    auto& group = by_reference ? by_reference_jobs : student_jobs;
+                    ProbeJob job = student_job(t, inputs);
+                    if (std::none_of(group.begin(), group.end(), [&](const ProbeJob& j) { return j.dir == job.dir; }))
+                        group.push_back(std::move(job));
                 }
                 for (auto* group : {&reference_jobs, &by_reference_jobs, &student_jobs}) {
                     const std::size_t n = std::min<std::size_t>(std::size_t(jobs), group->size());
