@@ -64,6 +64,20 @@ Image render_offscreen(Scene& scene, const SceneContext& ctx, int width, int hei
     return render_frame(scene, defaults, ctx.settings, width, height, time);
 }
 
+std::vector<Image> render_offscreen_views(Scene& scene, const SceneContext& ctx, const std::vector<View>& views, const std::string& backend,
+                                          RendererInfo* made_by) {
+    auto gl = create_offscreen_context(backend);
+    if (made_by) *made_by = gl->info();
+    SceneDefaults defaults = scene.defaults();
+    scene.init(ctx);
+    std::vector<Image> images;
+    for (const View& v : views) {
+        defaults.camera = v.camera;
+        images.push_back(render_frame(scene, defaults, v.settings, v.width, v.height, v.time));
+    }
+    return images;
+}
+
 namespace {
 
 // --camera YAW,PITCH,DISTANCE onto the scene's camera. Ten significant digits of degrees give

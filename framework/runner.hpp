@@ -14,6 +14,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "framework/context.hpp"
 #include "framework/image.hpp"
@@ -41,5 +42,22 @@ Image render_offscreen(Scene& scene, const SceneContext& ctx, int width, int hei
                        const std::string& backend = "",
                        const std::optional<OrbitCamera>& camera = std::nullopt,
                        RendererInfo* made_by = nullptr);
+
+// One picture of a scene already initialised: its size, time, camera and toggles (the
+// parameters are read by init, so they are the same for every view of one init).
+struct View {
+    int width = 0, height = 0;
+    double time = 0.0;
+    OrbitCamera camera;
+    Settings settings;
+};
+
+// Creates an offscreen context, inits the scene once (with ctx.settings) and renders each view
+// into a fresh framebuffer, in order: the grader's render cases that differ only in what
+// draw() reads (grader/probe_render.cpp). Each view is drawn as render_offscreen() draws its
+// one frame, through draw_frame(), which resets the state a frame depends on; scenes keep
+// what init() made and read the rest from the Frame. Throws Error.
+std::vector<Image> render_offscreen_views(Scene& scene, const SceneContext& ctx, const std::vector<View>& views, const std::string& backend = "",
+                                          RendererInfo* made_by = nullptr);
 
 }  // namespace bumplab

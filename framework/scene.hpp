@@ -61,6 +61,11 @@ public:
     virtual ~Scene() = default;
     virtual SceneDefaults defaults() const = 0;
     virtual void init(const SceneContext& ctx) = 0;
+    // Draws what init() made as the frame says (its time, camera and toggles). It calls none of
+    // the lab's (the student's) functions, and nothing one frame leaves changes another's
+    // picture (a cache of what init made, built at the first frame that needs it, is fine), so
+    // that any frame of one init is the same picture as the first frame of a fresh one: the grader renders several views after one init (framework/runner.hpp,
+    // render_offscreen_views), and grader/tests/test_views.py holds every lab to it.
     virtual void draw(const Frame& frame) = 0;
     // The lab's mesh for `--export FILE.gltf`, computed with the lab's code and settings but
     // no GL context; labs without a mesh of their own return nothing.

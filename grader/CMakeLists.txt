@@ -118,6 +118,12 @@ add_test(NAME "grader report.html loads in headless chromium"
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_report.py --build ${CMAKE_BINARY_DIR})
 set_tests_properties("grader report.html loads in headless chromium" PROPERTIES SKIP_RETURN_CODE 77)
 
+# Render cases made as views of one init against each made alone (tests/test_views.py): every
+# lab's solutions, and a shader that loops in one view only (its group is made again view by view).
+add_test(NAME "grader views: the same verdicts and pictures as cases made alone"
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_views.py --build ${CMAKE_BINARY_DIR}
+          solutions h-view-infinite-loop)
+
 add_test(NAME "grader reference cache: reused, and remade for a changed probe"
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_reference_cache.py --build ${CMAKE_BINARY_DIR})
 

@@ -143,6 +143,9 @@ struct ProbeRun {
     std::string verdict, log;
     grader::ProbeOutputs outputs;
     fs::path dir;
+    // An output read from a file of another name: a test's "render" from a run of several
+    // views is that run's "render-K" (grader/grading_grade.cpp). Output -> file stem.
+    std::map<std::string, std::string> renamed;
 };
 
 // Where one grading's time went, written to OUT/timings.json (docs/performance.md): seconds
@@ -173,6 +176,21 @@ struct ProbeJob {
 };
 
 grader::Limits probe_limits(const ProbeJob& job);
+
+// Render cases of one lab that differ only in what a scene's draw() reads (size, toggles,
+// camera, time), with the same inputs, parameters and code ("run_with"), made by one run of
+// the probe: one context, one init, a picture per view (framework/runner.hpp,
+// render_offscreen_views). `run_folder`: each test's run folder (tests of one case share one).
+// BUMPLAB_VIEWS=0 turns it off (every render case a run of its own, the scheme before).
+struct ViewGroups {
+    struct Member {
+        std::string group;  // the shared run's folder
+        int view = 0;       // its output "render-<view>" is this case's "render"
+    };
+    std::map<std::string, Member> of;   // a case's run folder -> its place in a group
+    std::map<std::string, json> cases;  // a group's folder -> its case ("views": [...])
+};
+ViewGroups group_views(const std::vector<RubricTest>& tests, const std::map<std::string, std::string>& run_folder);
 
 // A scene folder's run-time files (shaders, textures), relative to it: not its sources.
 std::vector<std::string> scene_files(const fs::path& dir);

@@ -6,6 +6,54 @@ bool selected(const Options& o, const LabInfo& lab) {
     return o.labs.empty() || o.labs.count(lab.id) || o.labs.count(lab.folder);
 }
 
+ViewGroups group_views(const std::vector<RubricTest>& tests, const std::map<std::string, std::string>& run_folder) {
+    ViewGroups g;
+    const char* env = std::getenv("BUMPLAB_VIEWS");
+    if (env && std::string(env) == "0") return g;
+    static const std::set<std::string> view_keys = {"size", "toggles", "camera", "time"};
+    std::map<std::string, std::vector<const RubricTest*>> by_key;  // what init sees -> its cases
+    std::vector<std::string> keys;                                  // in the rubric's order
+    std::set<std::string> seen;
+    for (const RubricTest& t : tests) {
+        const json& c = t.spec.at("case");
+        if (c.value("kind", "") != "render" || !seen.insert(run_folder.at(t.name)).second) continue;
+        const json p = c.value("params", json::object());
+        bool viewable = p.is_object();
+        for (const auto& [k, v] : p.items()) viewable = viewable && (k == "params" || view_keys.count(k));
+        if (!viewable) continue;  // something init reads that a view cannot carry: a run of its own
+        const std::string key = t.run_with + "\n" + c.value("inputs", json::object()).dump() + "\n" +
+                                p.value("params", json::object()).dump();
+        if (!by_key.count(key)) keys.push_back(key);
+        by_key[key].push_back(&t);
+    }
+    for (const std::string& key : keys) {
+        const auto& members = by_key.at(key);
+        if (members.size() < 2) continue;
+        const json& first = members.front()->spec.at("case");
+        const std::string folder = "views-" + run_folder.at(members.front()->name);
+        json params = {{"views", json::array()}};
+        if (first.at("params").contains("params")) params["params"] = first.at("params").at("params");
+        // The limits of one case: a group of healthy views takes a fraction of one case's, and
+        // a group that fails is made again view by view (each with its own limits), so a
+        // hostile view costs one limit more than it would alone, not one per view.
+        double cpu = 0, wall = 0;
+        for (std::size_t k = 0; k < members.size(); ++k) {
+            const json& c = members[k]->spec.at("case");
+            json view = json::object();
+            for (const auto& [name, v] : c.at("params").items())
+                if (view_keys.count(name)) view[name] = v;
+            params["views"].push_back(view);
+            cpu = std::max(cpu, c.value("cpu_seconds", 10.0));
+            wall = std::max(wall, c.value("wall_seconds", 20.0));
+            g.of[run_folder.at(members[k]->name)] = {folder, int(k)};
+        }
+        json c = {{"kind", "render"}, {"params", params}, {"cpu_seconds", cpu}, {"wall_seconds", wall}};
+        if (first.contains("inputs")) c["inputs"] = first.at("inputs");
+        g.cases[folder] = c;
+    }
+    return g;
+}
+
 grader::Report grade(const Config& cfg, const Options& opt) {
     const auto start = std::chrono::steady_clock::now();
     grader::Report report;
@@ -72,7 +120,9 @@ grader::Report grade(const Config& cfg, const Options& opt) {
                     break;
                 }
                 const std::string type = it->second.outputs.items.at(output).type;
-                inputs[name] = (it->second.dir / "out" / (output + "." + type)).string();
+                const auto renamed = it->second.renamed.find(output);
+                const std::string file = renamed == it->second.renamed.end() ? output : renamed->second;
+                inputs[name] = (it->second.dir / "out" / (file + "." + type)).string();
             }
             return inputs;
         };
@@ -86,11 +136,22 @@ grader::Report grade(const Config& cfg, const Options& opt) {
             for (const RubricTest& t : tests)
                 run_folder[t.name] = first.emplace(t.run_with + "\n" + t.spec.at("case").dump(), slug(t.name)).first->second;
         }
-        auto student_job = [&](const RubricTest& t, const std::map<std::string, std::string>& inputs) {
-            const fs::path dir = work / "runs" / lab.folder / run_folder.at(t.name);
+        const ViewGroups views = group_views(tests, run_folder);
+        auto job_in = [&](const RubricTest& t, const json& case_spec, const std::string& folder,
+                          const std::map<std::string, std::string>& inputs) {
+            const fs::path dir = work / "runs" / lab.folder / folder;
             if (t.run_with == "reference")
-                return ProbeJob{&lab, t.spec.at("case"), cfg.source_dir + "/solutions/" + lab.folder, {cfg.solution_lib_dir}, inputs, dir, {}};
-            return ProbeJob{&lab, t.spec.at("case"), (work / "labs" / lab.folder).string(), student_libs, inputs, dir, {}, true};
+                return ProbeJob{&lab, case_spec, cfg.source_dir + "/solutions/" + lab.folder, {cfg.solution_lib_dir}, inputs, dir, {}};
+            return ProbeJob{&lab, case_spec, (work / "labs" / lab.folder).string(), student_libs, inputs, dir, {}, true};
+        };
+        auto student_job = [&](const RubricTest& t, const std::map<std::string, std::string>& inputs) {
+            return job_in(t, t.spec.at("case"), run_folder.at(t.name), inputs);
+        };
+        // The run a test's case is made in first: its group's, or its own.
+        auto first_job = [&](const RubricTest& t, const std::map<std::string, std::string>& inputs) {
+            const auto member = views.of.find(run_folder.at(t.name));
+            if (member == views.of.end()) return student_job(t, inputs);
+            return job_in(t, views.cases.at(member->second.group), member->second.group, inputs);
         };
         Prefetched done;  // this wave's runs, made ahead in batches
         // A run that two tests share is made once: the second test waits for the first's.
@@ -147,7 +208,22 @@ grader::Report grade(const Config& cfg, const Options& opt) {
                     return r;
                 }
             }
-            student = run_once(student_job(t, inputs));
+            if (const auto member = views.of.find(run_folder.at(t.name)); member != views.of.end()) {
+                // One view of a shared run: its "render-K" is this test's "render". A run that
+                // failed (a crash, a limit, an error) is made again for this view alone, so
+                // that each test gets its own verdict and log, as if there were no groups.
+                const ProbeRun shared = run_once(first_job(t, inputs));
+                const std::string name = "render-" + std::to_string(member->second.view);
+                if (shared.ok && shared.outputs.items.count(name)) {
+                    student = shared;
+                    student.outputs.items = {{"render", shared.outputs.items.at(name)}};
+                    student.renamed = {{"render", name}};
+                } else {
+                    student = run_once(student_job(t, inputs));
+                }
+            } else {
+                student = run_once(student_job(t, inputs));
+            }
             publish(student_runs, t.name, student);
             if (!student.ok) {
                 r.verdict = student.verdict;
@@ -233,7 +309,7 @@ grader::Report grade(const Config& cfg, const Options& opt) {
                     if (ref.needs_run(lab, t, ref_inputs)) reference_jobs.push_back(ref.job(lab, t, ref_inputs));
                     if (st.compile_error.count(lab.folder) && !by_reference) continue;
                     auto& group = by_reference ? by_reference_jobs : student_jobs;
-                    ProbeJob job = student_job(t, inputs);
+                    ProbeJob job = first_job(t, inputs);
                     if (std::none_of(group.begin(), group.end(), [&](const ProbeJob& j) { return j.dir == job.dir; }))
                         group.push_back(std::move(job));
                 }

@@ -23,37 +23,58 @@ std::string scene_dir() {
 
 }  // namespace
 
+namespace {
+
+// One view's part of a case: its toggles (onto a copy of `base`), its time and its camera
+// ("camera": {"yaw_deg", "pitch_deg", "distance"}: the scene's camera, moved, so that a shader
+// must use the eye position it is given).
+bumplab::View view_of(const nlohmann::json& v, const bumplab::SceneDefaults& d, const bumplab::Settings& base) {
+    const auto size = v.value("size", std::vector<int>{d.width, d.height});
+    if (size.size() != 2 || size[0] < 1 || size[1] < 1 || size[0] > 4096 || size[1] > 4096)
+        throw bumplab::Error("render case: \"size\" must be [width, height], each 1 to 4096");
+    bumplab::View view{size[0], size[1], v.value("time", d.start_time), d.camera, base};
+    const nlohmann::json toggles = v.value("toggles", nlohmann::json::object());  // a copy, kept alive
+    for (const auto& [name, on] : toggles.items()) {
+        bumplab::Toggle* t = view.settings.find_toggle(name);
+        if (!t) throw bumplab::Error("render case: the scene has no toggle '" + name + "'");
+        t->on = on.get<bool>();
+    }
+    if (v.contains("camera")) {
+        const nlohmann::json& cam = v.at("camera");
+        view.camera.yaw = glm::radians(float(cam.value("yaw_deg", double(glm::degrees(d.camera.yaw)))));
+        view.camera.pitch = glm::radians(float(cam.value("pitch_deg", double(glm::degrees(d.camera.pitch)))));
+        view.camera.distance = float(cam.value("distance", double(d.camera.distance)));
+    }
+    return view;
+}
+
+}  // namespace
+
+// params: "params" (the scene's parameters, read by init) and either one view's "size",
+// "toggles", "camera" and "time" (output "render") or "views": [{"size", "toggles", "camera",
+// "time"}, ...] (outputs "render-0", "render-1", ...: the grader's render cases that differ in
+// those only, made with one init: grader/grading_grade.cpp).
 void render_case(const Case& c, Writer& out) {
     auto scene = make_lab_scene();
     const bumplab::SceneDefaults d = scene->defaults();
     bumplab::SceneContext ctx{c.lab_dir, scene_dir(), d.settings, c.inputs};
-    // value() returns a copy: keep it alive while iterating.
-    const nlohmann::json toggles = c.params.value("toggles", nlohmann::json::object());
     const nlohmann::json params = c.params.value("params", nlohmann::json::object());
-    for (const auto& [name, on] : toggles.items()) {
-        bumplab::Toggle* t = ctx.settings.find_toggle(name);
-        if (!t) throw bumplab::Error("render case: the scene has no toggle '" + name + "'");
-        t->on = on.get<bool>();
-    }
     for (const auto& [name, v] : params.items()) {
         bumplab::Param* p = ctx.settings.find_param(name);
         if (!p) throw bumplab::Error("render case: the scene has no parameter '" + name + "'");
         p->value = v.get<double>();
     }
-    const auto size = c.params.value("size", std::vector<int>{d.width, d.height});
-    const double time = c.params.value("time", d.start_time);
-    // "camera": {"yaw_deg", "pitch_deg", "distance"}: the scene's camera, moved (a render from
-    // another eye, so that a shader must use the eye position it is given).
-    std::optional<bumplab::OrbitCamera> camera;
-    if (c.params.contains("camera")) {
-        const nlohmann::json& cam = c.params.at("camera");
-        camera = d.camera;
-        camera->yaw = glm::radians(float(cam.value("yaw_deg", double(glm::degrees(d.camera.yaw)))));
-        camera->pitch = glm::radians(float(cam.value("pitch_deg", double(glm::degrees(d.camera.pitch)))));
-        camera->distance = float(cam.value("distance", double(d.camera.distance)));
-    }
     bumplab::RendererInfo made_by;
-    out.image("render", bumplab::render_offscreen(*scene, ctx, size.at(0), size.at(1), time, "", camera, &made_by));
+    if (!c.params.contains("views")) {
+        const bumplab::View v = view_of(c.params, d, ctx.settings);
+        ctx.settings = v.settings;  // init sees the toggles too, as it always has
+        out.image("render", bumplab::render_offscreen(*scene, ctx, v.width, v.height, v.time, "", v.camera, &made_by));
+    } else {
+        std::vector<bumplab::View> views;
+        for (const auto& v : c.params.at("views")) views.push_back(view_of(v, d, ctx.settings));
+        const auto images = bumplab::render_offscreen_views(*scene, ctx, views, "", &made_by);
+        for (std::size_t k = 0; k < images.size(); ++k) out.image("render-" + std::to_string(k), images[k]);
+    }
     out.renderer(made_by);
 }
 

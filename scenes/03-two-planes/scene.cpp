@@ -97,6 +97,12 @@ public:
             frames_.emplace_back(m, 1.2f);
         }
         normal_map_.emplace(common::brick_normal_map());
+        // The student's frame and rotation (L03.T1, L03.T2), one per plane, made here and not
+        // in draw(): the lab's code runs in init() only, so that every frame of one init
+        // shows the same (the grader renders several views after one init).
+        rotations_.clear();
+        for (const lab03::Plane& p : lab03::kPlanes)
+            rotations_.push_back(lab03::object_to_tangent(p.tangent, lab03::bitangent(p.normal, p.tangent), p.normal));
         if (const std::string given = ctx.input("rotations"); !given.empty()) given_rotations_ = read_rotations(given);
     }
 
@@ -117,10 +123,7 @@ public:
         normal_map_->bind(0);
         const int shown = f.settings.on("side_walls") ? 4 : 2;
         for (int i = 0; i < shown; ++i) {
-            const lab03::Plane& p = lab03::kPlanes[i];
-            // The student's frame and rotation (L03.T1, L03.T2), one per plane.
-            glm::mat3 rotation =
-                lab03::object_to_tangent(p.tangent, lab03::bitangent(p.normal, p.tangent), p.normal);
+            glm::mat3 rotation = rotations_[i];
             if (f.settings.on("transposed")) rotation = glm::transpose(rotation);
             shader_->use();
             shader_->set("u_object_to_tangent", rotation);
@@ -157,6 +160,7 @@ private:
     std::vector<bumplab::GpuMesh> meshes_;
     std::vector<common::FrameLines> frames_;
     std::optional<bumplab::Texture> normal_map_;
+    std::vector<glm::mat3> rotations_;        // the student's, one per plane (init)
     std::vector<glm::mat3> given_rotations_;  // empty: the student's own
 };
 
