@@ -247,6 +247,56 @@ std::vector<std::string> child_environment(const std::vector<std::string>& extra
     return env;
 }
 
+namespace {
+
+// What the child of run() needs, made before it starts.
+struct Spawn {
+    const char* dir;  // where it starts
+    int log_fd;       // its stdout and stderr
+    long long cpu;    // RLIMIT_CPU, seconds
+    const Limits* lim;
+    bool own_uid;  // the fallback's: run as `uid` (the jail's setpriv does it there)
+    uid_t uid;
+    gid_t group;
+    char* const* argv;
+    char* const* envp;
+};
+
+// Starts the child: the pid, or -1 (errno says why). vfork: the child shares the grader's
+// memory until its execve, so nothing is copied (a fork of the grader, with its threads and
+// the images it holds, cost more kernel time than many a probe run: docs/performance.md). So
+// the child writes no memory of the grader's and makes system calls only; the credentials
+// change through the raw calls, which change this task alone (glibc's wrappers would tell
+// every thread of the shared process to change too). A function of its own, so that no
+// variable of run() lives across the vfork.
+__attribute__((noinline)) pid_t spawn_child(const Spawn& s) {
+    const pid_t pid = vfork();
+    if (pid != 0) return pid;
+    setpgid(0, 0);
+    // Killed with the grader (kill -9 of a batch), jailed or not. The forking thread waits
+    // for this child, so it outlives it.
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    // In the jail, bubblewrap changes to the run's folder (a place inside); outside, here.
+    if (chdir(s.dir) != 0) _exit(126);
+    const int in = open("/dev/null", O_RDONLY);
+    if (in < 0) _exit(126);
+    dup2(in, 0), dup2(s.log_fd, 1), dup2(s.log_fd, 2);
+    syscall(SYS_close_range, 3u, ~0u, 0u);  // no descriptor of the grader's other threads
+    set_limit(RLIMIT_CPU, s.cpu, s.cpu + 1);  // SIGXCPU first, SIGKILL a second later
+    set_limit(RLIMIT_AS, s.lim->address_space_bytes, s.lim->address_space_bytes);
+    set_limit(RLIMIT_FSIZE, s.lim->file_size_bytes, s.lim->file_size_bytes);
+    set_limit(RLIMIT_NPROC, s.lim->processes, s.lim->processes);
+    set_limit(RLIMIT_NOFILE, s.lim->open_files, s.lim->open_files);
+    set_limit(RLIMIT_CORE, 0, 0);
+    if (s.own_uid && (syscall(SYS_setgroups, 1, &s.group) != 0 || syscall(SYS_setresgid, s.uid, s.uid, s.uid) != 0 ||
+                      syscall(SYS_setresuid, s.uid, s.uid, s.uid) != 0))
+        _exit(126);
+    execve(s.argv[0], s.argv, s.envp);
+    _exit(127);
+}
+
+}  // namespace
+
 RunResult run(const std::vector<std::string>& argv0, const std::string& workdir,
               const std::vector<std::string>& env, const Limits& lim, const Jail& jail,
               const std::function<long()>& progress) {
@@ -288,35 +338,13 @@ RunResult run(const std::vector<std::string>& argv0, const std::string& workdir,
     const long long cpu = (long long)(lim.cpu_seconds + 0.999);
 
     const auto start = std::chrono::steady_clock::now();
-    const pid_t pid = fork();
+    const Spawn spawn{jail.enabled ? "/" : workdir.c_str(), log_fd, cpu, &lim, switch_uid && !jail.enabled, uid,
+                      student_group, cargv.data(), cenv.data()};
+    const pid_t pid = spawn_child(spawn);
     if (pid < 0) {
         result.output = std::string("fork failed: ") + std::strerror(errno);
         close(log_fd);
         return result;
-    }
-    if (pid == 0) {
-        setpgid(0, 0);
-        // Killed with the grader (kill -9 of a batch), jailed or not. The forking thread waits
-        // for this child, so it outlives it.
-        prctl(PR_SET_PDEATHSIG, SIGKILL);
-        // In the jail, bubblewrap changes to `workdir` (a place inside); outside, here.
-        if (chdir(jail.enabled ? "/" : workdir.c_str()) != 0) _exit(126);
-        const int in = open("/dev/null", O_RDONLY);
-        if (in < 0) _exit(126);
-        dup2(in, 0), dup2(log_fd, 1), dup2(log_fd, 2);
-        syscall(SYS_close_range, 3u, ~0u, 0u);  // no descriptor of the grader's other threads
-        set_limit(RLIMIT_CPU, cpu, cpu + 1);     // SIGXCPU first, SIGKILL a second later
-        set_limit(RLIMIT_AS, lim.address_space_bytes, lim.address_space_bytes);
-        set_limit(RLIMIT_FSIZE, lim.file_size_bytes, lim.file_size_bytes);
-        set_limit(RLIMIT_NPROC, lim.processes, lim.processes);
-        set_limit(RLIMIT_NOFILE, lim.open_files, lim.open_files);
-        set_limit(RLIMIT_CORE, 0, 0);
-        // The fallback's own uid (in the jail, setpriv does this after bubblewrap has set up).
-        if (switch_uid && !jail.enabled &&
-            (setgroups(1, &student_group) != 0 || setresgid(uid, uid, uid) != 0 || setresuid(uid, uid, uid) != 0))
-            _exit(126);
-        execve(cargv[0], cargv.data(), cenv.data());
-        _exit(127);
     }
     setpgid(pid, pid);
     int status = 0;
