@@ -175,6 +175,25 @@ grader::Report grade(const Config& cfg, const Options& opt) {
             }
             return result.get();
         };
+        // The reference's outputs that other tests take as inputs, read now where they are at
+        // hand (the shipped data, or the cache) and their test takes no inputs itself: a test
+        // whose inputs are all such waits for no wave.
+        std::set<std::string> at_hand;
+        for (const RubricTest& t : tests) {
+            const json inputs = t.spec.at("case").value("inputs", json::object());  // kept alive
+            for (const auto& [name, from] : inputs.items()) {
+                const std::string source = from.value("test", "");
+                if (from.value("from", "") != "reference" || at_hand.count(source)) continue;
+                for (const RubricTest& s : tests)
+                    if (s.name == source && s.spec.at("case").value("inputs", json::object()).empty() &&
+                        !ref.needs_run(lab, s, {})) {
+                        const ProbeRun run = ref.get(lab, s, {});
+                        if (!run.ok) continue;  // its own test says so, in its wave
+                        reference_runs[source] = run;
+                        at_hand.insert(source);
+                    }
+            }
+        }
         auto grade_test = [&](const RubricTest& t) -> grader::TestResult {
             grader::TestResult r;
             r.name = t.name, r.lab = lab.folder, r.max_score = t.points, r.visibility = t.visibility;
@@ -192,7 +211,13 @@ grader::Report grade(const Config& cfg, const Options& opt) {
                 r.diagnostics.push_back(missing);
                 return r;
             }
-            ProbeRun reference = ref.get(lab, t, by_reference ? std::map<std::string, std::string>{} : inputs, &done);
+            ProbeRun reference;
+            if (at_hand.count(t.name)) {
+                std::lock_guard<std::mutex> lock(mutex);
+                reference = reference_runs.at(t.name);  // read before the first wave
+            } else {
+                reference = ref.get(lab, t, by_reference ? std::map<std::string, std::string>{} : inputs, &done);
+            }
             publish(reference_runs, t.name, reference);
             if (!reference.ok) {
                 r.verdict = "grader error";
@@ -272,14 +297,17 @@ grader::Report grade(const Config& cfg, const Options& opt) {
             return r;
         };
         // Tests run in waves: a test that takes another test's outputs runs in a later wave
-        // than that test; within a wave, `jobs` probes run side by side.
+        // than that test (but for the reference's outputs at hand); within a wave, `jobs`
+        // probes run side by side.
         std::vector<int> wave(tests.size(), 0);
         for (bool changed = true; changed;) {
             changed = false;
             for (std::size_t i = 0; i < tests.size(); ++i) {
                 std::vector<std::string> after;  // the tests whose outputs this one reads
                 const json inputs = tests[i].spec.at("case").value("inputs", json::object());  // kept alive
-                for (const auto& [name, from] : inputs.items()) after.push_back(from.value("test", ""));
+                for (const auto& [name, from] : inputs.items())
+                    if (!(from.value("from", "") == "reference" && at_hand.count(from.value("test", ""))))
+                        after.push_back(from.value("test", ""));
                 for (const auto& name : after)
                     for (std::size_t k = 0; k < tests.size(); ++k)
                         if (tests[k].name == name && wave[i] <= wave[k] && wave[k] < int(tests.size())) {
