@@ -15,23 +15,35 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
-# ccache, where it is installed (./bumplab test installs it): the student kit's test and the
-# Gradescope test build copies of this tree, which compile the same sources again and hit the
-# cache the main build filled (they set BUMPLAB_CCACHE_DIR to it; by default the cache is
-# build/ccache). Paths under the tree are made relative (CCACHE_BASEDIR), so a copy of the tree
-# elsewhere, built in its own build/, gets the same compiler commands. -DBUMPLAB_CCACHE=OFF
-# compiles without it.
+# ccache, where it is installed (./bumplab test installs it). Its folder is the user's own
+# (`ccache -k cache_dir`, ~/.cache/ccache), so a second clone of the project, a CI run on a
+# fresh clone and the test suite's copies of the tree (the student kit's test, the Gradescope
+# test, the sanitized tree: they are given this folder as BUMPLAB_CCACHE_DIR) compile from
+# what an earlier build left there. Paths under the tree are made relative (CCACHE_BASEDIR),
+# so a copy elsewhere, built in its own build/, gets the same compiler commands. Where ccache
+# names no folder, build/ccache (2 GB at most); BUMPLAB_CCACHE_DIR picks another;
+# -DBUMPLAB_CCACHE=OFF compiles without it.
 option(BUMPLAB_CCACHE "compile through ccache where it is installed" ON)
 find_program(BUMPLAB_CCACHE_PROGRAM ccache)
 if(BUMPLAB_CCACHE AND BUMPLAB_CCACHE_PROGRAM)
   if(DEFINED ENV{BUMPLAB_CCACHE_DIR} AND NOT "$ENV{BUMPLAB_CCACHE_DIR}" STREQUAL "")
     set(BUMPLAB_CCACHE_DIR "$ENV{BUMPLAB_CCACHE_DIR}" CACHE PATH "ccache's folder" FORCE)
   elseif(NOT BUMPLAB_CCACHE_DIR)
-    set(BUMPLAB_CCACHE_DIR "${CMAKE_BINARY_DIR}/ccache" CACHE PATH "ccache's folder")
+    execute_process(COMMAND ${BUMPLAB_CCACHE_PROGRAM} -k cache_dir OUTPUT_VARIABLE users_cache
+                    OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE no_users_cache)
+    if(no_users_cache OR users_cache STREQUAL "")
+      set(users_cache "${CMAKE_BINARY_DIR}/ccache")
+    endif()
+    set(BUMPLAB_CCACHE_DIR "${users_cache}" CACHE PATH "ccache's folder")
+  endif()
+  # The size limit is ccache's own (its configuration) in the user's folder, 2 GB in the build's.
+  set(ccache_size "")
+  if(BUMPLAB_CCACHE_DIR STREQUAL "${CMAKE_BINARY_DIR}/ccache")
+    set(ccache_size CCACHE_MAXSIZE=2G)
   endif()
   foreach(lang C CXX)
     set(CMAKE_${lang}_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_DIR=${BUMPLAB_CCACHE_DIR}
-        CCACHE_BASEDIR=${CMAKE_SOURCE_DIR} CCACHE_NOHASHDIR=1 CCACHE_MAXSIZE=2G ${BUMPLAB_CCACHE_PROGRAM})
+        CCACHE_BASEDIR=${CMAKE_SOURCE_DIR} CCACHE_NOHASHDIR=1 ${ccache_size} ${BUMPLAB_CCACHE_PROGRAM})
   endforeach()
 endif()
 

@@ -27,7 +27,14 @@ case "$cmd" in
       [ -n "$cxx" ] || skip "no C++ compiler with AddressSanitizer found (install clang or g++)"
       # A configuration that failed half-way is started again from nothing.
       rm -rf "$build"
-      cmake -S "$HERE" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=None \
+      # Through ccache where the main build uses it (BUMPLAB_CCACHE_DIR, CMakeLists.txt), with
+      # paths relative to the repository, so that a rebuild (or a fresh clone's) compiles only
+      # what changed.
+      launcher=()
+      if [ -n "${BUMPLAB_CCACHE_DIR:-}" ] && command -v ccache >/dev/null 2>&1; then
+        launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER="$(command -v env);CCACHE_DIR=$BUMPLAB_CCACHE_DIR;CCACHE_BASEDIR=$(cd "$HERE/.." && pwd);CCACHE_NOHASHDIR=1;$(command -v ccache)")
+      fi
+      cmake -S "$HERE" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=None "${launcher[@]}" \
         || die "configuring the sanitized tree into $build failed (see above)"
     fi
     start=$SECONDS

@@ -15,6 +15,7 @@
 #include <map>
 #include <set>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <cerrno>
 #include <csignal>

@@ -126,6 +126,32 @@ grader::Report grade(const Config& cfg, const Options& opt) {
             }
             return inputs;
         };
+        // A test run "with the reference" (the reference's code on the submission's data) whose
+        // data is the reference's own, byte for byte (a correct cube map, normal map or mesh,
+        // often): that run is the reference's code on the reference's data, kept in the
+        // reference cache (its key holds the inputs' bytes), so it is not made again for each
+        // submission. Returns the reference's inputs then, else nothing.
+        auto data_is_the_references = [&](const RubricTest& t, const std::map<std::string, std::string>& inputs)
+            -> std::optional<std::map<std::string, std::string>> {
+            // Not for the shipped data: it holds each test's run on the reference's own data only.
+            if (t.run_with != "reference" || inputs.empty() || !ref.shipped.empty()) return std::nullopt;
+            const json wanted_inputs = t.spec.at("case").value("inputs", json::object());
+            std::map<std::string, std::string> theirs;
+            {
+                std::lock_guard<std::mutex> lock(mutex);
+                for (const auto& [name, from] : wanted_inputs.items()) {
+                    const auto it = reference_runs.find(from.at("test"));
+                    const std::string output = from.at("output");
+                    if (from.at("from") != "submission" || it == reference_runs.end() || !it->second.ok ||
+                        !it->second.outputs.items.count(output) || it->second.renamed.count(output))
+                        return std::nullopt;
+                    theirs[name] = (it->second.dir / "out" / (output + "." + it->second.outputs.items.at(output).type)).string();
+                }
+            }
+            for (const auto& [name, file] : inputs)
+                if (!theirs.count(name) || read_file(file) != read_file(theirs.at(name))) return std::nullopt;
+            return theirs;
+        };
         // The run that is judged: the submission's code, or for a test run "with the
         // reference", the reference's code on the submission's data.
         // Tests that run the same case on the same code (the same case and "run_with": several
@@ -233,7 +259,9 @@ grader::Report grade(const Config& cfg, const Options& opt) {
                     return r;
                 }
             }
-            if (const auto member = views.of.find(run_folder.at(t.name)); member != views.of.end()) {
+            if (const auto theirs = data_is_the_references(t, inputs)) {
+                student = ref.get(lab, t, *theirs, &done);
+            } else if (const auto member = views.of.find(run_folder.at(t.name)); member != views.of.end()) {
                 // One view of a shared run: its "render-K" is this test's "render". A run that
                 // failed (a crash, a limit, an error) is made again for this view alone, so
                 // that each test gets its own verdict and log, as if there were no groups.
@@ -336,6 +364,10 @@ grader::Report grade(const Config& cfg, const Options& opt) {
                     const auto ref_inputs = by_reference ? std::map<std::string, std::string>{} : inputs;
                     if (ref.needs_run(lab, t, ref_inputs)) reference_jobs.push_back(ref.job(lab, t, ref_inputs));
                     if (st.compile_error.count(lab.folder) && !by_reference) continue;
+                    if (const auto theirs = data_is_the_references(t, inputs)) {
+                        if (ref.needs_run(lab, t, *theirs)) reference_jobs.push_back(ref.job(lab, t, *theirs));
+                        continue;
+                    }
                     auto& group = by_reference ? by_reference_jobs : student_jobs;
                     ProbeJob job = first_job(t, inputs);
                     if (std::none_of(group.begin(), group.end(), [&](const ProbeJob& j) { return j.dir == job.dir; }))

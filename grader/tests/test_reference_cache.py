@@ -3,7 +3,9 @@
 
 Lab 01's solutions/ graded three times into a fresh cache (BUMPLAB_REFERENCE_CACHE), with a
 configuration whose lab 01 probe is a copy of the build's:
-  1. a cold cache: one entry per test is made;
+  1. a cold cache: one entry per test is made, and one more for each test run with the
+     reference's code on the submission's data (the solutions' data is the reference's own,
+     byte for byte, so that run is the reference's code on the reference's data: cached too);
   2. the same again: no new entry (the cache is used);
   3. the probe copy changed (a byte appended: an ELF file runs the same with trailing bytes, as
      a probe rebuilt from an edited scene or framework would not): every test gets a new entry,
@@ -64,9 +66,11 @@ def main():
                 sys.exit(f"{what}: {res['score']} points, not full marks:\n{res['output']}")
             return len(res["tests"]), entries(env["BUMPLAB_REFERENCE_CACHE"])
 
+        with open(os.path.join(ROOT, "grader", "rubrics", lab["folder"] + ".json")) as f:
+            by_reference = sum(1 for t in json.load(f)["tests"] if t.get("run_with") == "reference")
         tests, cold = grade("cold cache")
-        if len(cold) != tests:
-            sys.exit(f"cold cache: {len(cold)} entries for {tests} tests")
+        if len(cold) != tests + by_reference:
+            sys.exit(f"cold cache: {len(cold)} entries for {tests} tests, {by_reference} of them run with the reference")
         _, warm = grade("warm cache")
         if warm != cold:
             sys.exit(f"warm cache: the entries changed ({len(warm - cold)} new): the cache was not used")
@@ -74,9 +78,9 @@ def main():
             f.write(b"\0")
         _, changed = grade("changed probe")
         new = changed - cold
-        if len(new) != tests:
+        if len(new) != tests + by_reference:
             sys.exit(f"changed probe: {len(new)} new entries for {tests} tests: references made by the old probe were used")
-    print(f"reference cache: {tests} entries made cold, reused warm, made anew for a changed probe")
+    print(f"reference cache: {tests + by_reference} entries made cold, reused warm, made anew for a changed probe")
     return 0
 
 
