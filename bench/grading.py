@@ -2,11 +2,16 @@
 and a student's self-check after an edit.
 
 Figures (docs/performance.md):
-  grading 1 full submission, warm, --jobs 2      target <= 5 s; baselines, interleaved: each render
-                                                 case compiling its shaders (BUMPLAB_SHADER_CACHE=0),
-                                                 and (full run) every case in a probe process of
-                                                 its own (BUMPLAB_PROBE_BATCH=0)
+  grading 1 full submission, warm, --jobs 2      target <= 5 s; baselines, interleaved: every render
+                                                 case a run of its own (BUMPLAB_VIEWS=0), that and
+                                                 each render case compiling its shaders
+                                                 (BUMPLAB_SHADER_CACHE=0), and (full run) every case
+                                                 in a probe process of its own (BUMPLAB_PROBE_BATCH=0)
   grading ... stage NAME                          where the time went (OUT/timings.json)
+  grading 1 correct submission written differently
+                                                 every lab a corpus variant (double precision ...):
+                                                 its data is not the reference's byte for byte, so
+                                                 no run is taken from the reference cache
   grading 1 full submission, cold reference cache the reference's probes run too
   grading a class of 100, --jobs 2                target <= 360 s (full run only, like the cold
                                                  cache and the baseline)
@@ -83,15 +88,19 @@ def main():
         grader(build, "grade", sub, "--out", out, "--jobs", "2")  # warms the reference cache
         runs = 1 if args.quick else 3
         load_before = os.getloadavg()[0]
-        # Interleaved, so that the machine's drift falls on both: this scheme, and each render
-        # case compiling its shaders itself (BUMPLAB_SHADER_CACHE=0, the scheme before).
-        warm, no_cache = [], []
-        uncached_env = dict(os.environ, BUMPLAB_SHADER_CACHE="0")
+        # Interleaved, so that the machine's drift falls on all: this scheme; every render case
+        # a run of its own (BUMPLAB_VIEWS=0, the scheme before); and that with each render case
+        # compiling its shaders itself (BUMPLAB_SHADER_CACHE=0, the scheme before that).
+        warm, no_views, no_cache = [], [], []
+        views_env = dict(os.environ, BUMPLAB_VIEWS="0")
+        uncached_env = dict(views_env, BUMPLAB_SHADER_CACHE="0")
         for _ in range(runs):
             warm.append(grader(build, "grade", sub, "--out", out, "--jobs", "2"))
+            no_views.append(grader(build, "grade", sub, "--out", out + "-noviews", "--jobs", "2", env=views_env))
             no_cache.append(grader(build, "grade", sub, "--out", out + "-nocache", "--jobs", "2", env=uncached_env))
         stages = json.load(open(os.path.join(out, "timings.json")))
-        baseline = f"shaders compiled in every render case {fmt(statistics.median(no_cache))} s"
+        baseline = (f"every render case a run of its own {fmt(statistics.median(no_views))} s; "
+                    f"and shaders compiled in every render case {fmt(statistics.median(no_cache))} s")
         if not args.quick:
             base_env = dict(os.environ, BUMPLAB_PROBE_BATCH="0", BUMPLAB_SHADER_CACHE="0")
             base = [grader(build, "grade", sub, "--out", out + "-base", "--jobs", "2", env=base_env) for _ in range(runs)]
@@ -103,12 +112,41 @@ def main():
         for stage, seconds in sorted(stages["seconds"].items()):
             row(f"grading 1 full submission, stage {stage}", seconds, "s",
                 note="labs are graded two at a time, so the lab stages overlap")
+        variant = variant_submission(tmp)
+        if variant:
+            grader(build, "grade", variant, "--out", out + "-variant", "--jobs", "2")  # its reference runs cached
+            load_before = os.getloadavg()[0]
+            seconds = [grader(build, "grade", variant, "--out", out + "-variant", "--jobs", "2") for _ in range(runs)]
+            vstages = json.load(open(os.path.join(out + "-variant", "timings.json")))
+            row("grading 1 correct submission written differently, warm, --jobs 2", statistics.median(seconds), "s",
+                "<= 5", note=f"every lab a corpus variant ({', '.join(os.path.basename(v) for v in VARIANTS)}): no "
+                f"run taken from the reference cache for its data; {vstages['cases_in_batches']} cases in "
+                f"{vstages['probe_batches']} probe processes; median of {runs}; "
+                f"load {load_before:.1f} -> {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs")
         if not args.quick:
             slow_parts(build, tmp, sub, out)
         check_after_edit(build, runs)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return 0
+
+
+# A correct submission written differently in every lab: one correct variant of each (the
+# corpus's "variant" entries, each checked to get full marks by its own test).
+VARIANTS = ["01-variant-double", "02-variant-double", "03-variant-double", "04-variant-double",
+            "05-variant-double", "06-variant-double-acos"]
+
+
+def variant_submission(tmp):
+    corpus = os.path.join(ROOT, "grader", "tests", "submissions")
+    if not all(os.path.isdir(os.path.join(corpus, v)) for v in VARIANTS):
+        return None
+    dst = submission_from(tmp, "variants")
+    for v in VARIANTS:
+        for rel, data in entry_files(v).items():
+            with open(os.path.join(dst, rel), "wb") as f:
+                f.write(data)
+    return dst
 
 
 def slow_parts(build, tmp, sub, out):
@@ -142,17 +180,18 @@ def slow_parts(build, tmp, sub, out):
     load_before = os.getloadavg()[0]
     seconds = batch(klass, "class-out")
     # The baseline in the same run, on a fifth of the class (a whole second class would take
-    # a quarter of an hour): the first 20 submissions with the shader cache off.
+    # a quarter of an hour): the first 20 submissions with every render case a run of its own.
     fifth = os.path.join(tmp, "class-fifth")
     os.makedirs(fifth)
     for name in sorted(os.listdir(klass))[:20]:
         shutil.copytree(os.path.join(klass, name), os.path.join(fifth, name))
-    base = batch(fifth, "class-fifth-out", dict(os.environ, BUMPLAB_SHADER_CACHE="0"))
+    base = batch(fifth, "class-fifth-out", dict(os.environ, BUMPLAB_VIEWS="0"))
     load = f"load {load_before:.1f} -> {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs"
     row("grading a class of 100 full submissions, --jobs 2", seconds, "s", "<= 360",
-        f"shaders compiled in every render case: {fmt(base / 20)} s a submission on 20 of them, "
+        f"every render case a run of its own: {fmt(base / 20)} s a submission on 20 of them, "
         f"against {fmt(seconds / n)} s here",
-        f"{n} submissions; 3 of 4 have one corpus mistake (grader/tests/submissions); {load}")
+        f"{n} submissions; 3 of 4 have one corpus mistake (grader/tests/submissions), so most of "
+        f"their labs are the solutions; {load}")
 
 
 def check_after_edit(build, runs):

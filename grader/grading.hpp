@@ -269,11 +269,16 @@ std::string shipped_folder(const json& index, const LabInfo& lab, const RubricTe
 // The reference outputs of one test: from the shipped data (check), or computed from
 // solutions/ and cached by a hash of the solution files, the probe and its scenes' files, the
 // case and the renderer.
+// Removes the cache's unfinished entries (DIR.tmp.PID, grader/grading.hpp's Reference::job)
+// left by a grader that was killed: those whose process is gone.
+void sweep_unfinished(const fs::path& cache);
+
 struct Reference {
     const Config& cfg;
     fs::path shipped;  // non-empty: use grader/reference data only
     fs::path cache;
     json index = shipped.empty() ? json() : shipped_index(shipped);  // read once, before the threads
+    bool swept = (sweep_unfinished(cache), true);
 
     // The cache entry of a test's reference run (its key: the renderer, the probe and what it
     // loads and reads (build_identity), the case, the solution's files and the inputs' bytes).

@@ -54,6 +54,23 @@ ViewGroups group_views(const std::vector<RubricTest>& tests, const std::map<std:
     return g;
 }
 
+void sweep_unfinished(const fs::path& cache) {
+    std::error_code ec;
+    for (auto lab = fs::directory_iterator(cache, ec); !ec && lab != fs::directory_iterator(); lab.increment(ec)) {
+        std::error_code ec2;
+        for (auto e = fs::directory_iterator(lab->path(), ec2); !ec2 && e != fs::directory_iterator(); e.increment(ec2)) {
+            const std::string name = e->path().filename().string();
+            const auto at = name.rfind(".tmp.");
+            if (at == std::string::npos) continue;
+            const std::string pid = name.substr(at + 5);
+            if (pid.empty() || pid.size() > 9 || !std::all_of(pid.begin(), pid.end(), ::isdigit)) continue;
+            if (::kill(pid_t(std::stol(pid)), 0) == 0 || errno != ESRCH) continue;  // its grader still runs
+            std::error_code ec3;
+            fs::remove_all(e->path(), ec3);
+        }
+    }
+}
+
 grader::Report grade(const Config& cfg, const Options& opt) {
     const auto start = std::chrono::steady_clock::now();
     grader::Report report;
@@ -361,9 +378,11 @@ grader::Report grade(const Config& cfg, const Options& opt) {
                     std::string missing;
                     const auto inputs = gather(t, missing);
                     if (!missing.empty()) continue;
+                    // A test of a lab that did not compile gets no reference run either (grade_test
+                    // never asks for it: made here, it would be left in the cache as a .tmp folder).
+                    if (st.compile_error.count(lab.folder) && !by_reference) continue;
                     const auto ref_inputs = by_reference ? std::map<std::string, std::string>{} : inputs;
                     if (ref.needs_run(lab, t, ref_inputs)) reference_jobs.push_back(ref.job(lab, t, ref_inputs));
-                    if (st.compile_error.count(lab.folder) && !by_reference) continue;
                     if (const auto theirs = data_is_the_references(t, inputs)) {
                         if (ref.needs_run(lab, t, *theirs)) reference_jobs.push_back(ref.job(lab, t, *theirs));
                         continue;

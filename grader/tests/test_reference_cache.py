@@ -10,7 +10,9 @@ configuration whose lab 01 probe is a copy of the build's:
   3. the probe copy changed (a byte appended: an ELF file runs the same with trailing bytes, as
      a probe rebuilt from an edited scene or framework would not): every test gets a new entry,
      made by the changed probe, rather than the entry that the old probe made.
-Each run must give full marks.
+Each run must give full marks. Before the second run, the cache gets two unfinished entries
+(NAME.tmp.PID, what a grader killed mid-run leaves): one of a process that is gone, which the
+grading must remove, and one of this test's own process, still running, which it must keep.
 
 usage: test_reference_cache.py --build BUILD_DIR
 """
@@ -71,7 +73,18 @@ def main():
         tests, cold = grade("cold cache")
         if len(cold) != tests + by_reference:
             sys.exit(f"cold cache: {len(cold)} entries for {tests} tests, {by_reference} of them run with the reference")
+        lab_cache = os.path.join(env["BUMPLAB_REFERENCE_CACHE"], lab["folder"])
+        gone = next(p for p in range(4000000, 4100000) if not os.path.exists(f"/proc/{p}"))
+        dead = os.path.join(lab_cache, f"L01.T9-left-by-a-killed-grader-0.tmp.{gone}")
+        alive = os.path.join(lab_cache, f"L01.T9-being-made-0.tmp.{os.getpid()}")
+        for d in (dead, alive):
+            os.makedirs(os.path.join(d, "out"))
         _, warm = grade("warm cache")
+        if os.path.exists(dead):
+            sys.exit(f"warm cache: the unfinished entry of a process that is gone was left: {dead}")
+        if not os.path.exists(alive):
+            sys.exit(f"warm cache: the unfinished entry of a running process was removed: {alive}")
+        shutil.rmtree(alive)
         if warm != cold:
             sys.exit(f"warm cache: the entries changed ({len(warm - cold)} new): the cache was not used")
         with open(probe, "ab") as f:

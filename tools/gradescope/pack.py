@@ -99,7 +99,8 @@ def main():
     ap.add_argument("--out", required=True)
     ap.add_argument("--labs", required=True, help="lab folders, comma-separated")
     ap.add_argument("--packages", required=True,
-                    help="./bumplab's Debian packages, space-separated; NAME? where the image's release may lack it")
+                    help="./bumplab's Debian packages, space-separated; NAME? where the image's release may lack it, "
+                         "NAME?FILE also where FILE (from another package) stands for it")
     a = ap.parse_args()
     root = os.path.abspath(a.root)
     labs = [l for l in a.labs.split(",") if l]
@@ -108,7 +109,7 @@ def main():
             fail(f"lab {lab} has no grader probe (grader/probes/{lab}.cpp)", "choose labs the grader can grade")
         if not os.path.isdir(os.path.join(root, "solutions", lab)):
             fail(f"solutions/{lab} is missing", "the autograder grades against the reference solutions: pack from the instructors' tree")
-    packages = [p for p in a.packages.split() if p.rstrip("?") not in NOT_INSTALLED]
+    packages = [p for p in a.packages.split() if p.split("?")[0] not in NOT_INSTALLED]
     out = os.path.abspath(a.out)
     if os.path.isdir(out):
         fail(f"{out} is a folder", "give --out a file name such as autograder.zip")

@@ -29,15 +29,20 @@ if [ -r /etc/os-release ]; then
 fi
 
 # --- 1. packages ---------------------------------------------------------------------------
-# A name ending in "?" is installed only where the image's release has it: libosmesa6-dev (Mesa
-# 25.1 removed OSMesa; without it the grader renders with EGL, framework/context.hpp).
+# NAME? is installed only where the image's release has it: libosmesa6-dev (Mesa 25.1 removed
+# OSMesa; without it the grader renders with EGL, framework/context.hpp). NAME?FILE is that, and
+# FILE present counts as NAME: binutils-gold?/usr/bin/ld.gold (gold comes with binutils on
+# Debian 12 and Ubuntu 22.04; without it students' libraries are linked with ld.bfd).
 mapfile -t packages < <(grep -v '^\s*\(#\|$\)' "$SOURCE/gradescope/packages.txt")
 missing=()
 optional=()
 for p in "${packages[@]}"; do
-  status="$(dpkg-query -W -f='${Status}' "${p%\?}" 2>/dev/null || true)"
+  name="${p%%\?*}" stands_for=""
+  case "$p" in *\??*) stands_for="${p#*\?}" ;; esac
+  [ -n "$stands_for" ] && [ -e "$stands_for" ] && continue
+  status="$(dpkg-query -W -f='${Status}' "$name" 2>/dev/null || true)"
   [ "$status" = "install ok installed" ] && continue
-  case "$p" in *\?) optional+=("${p%\?}") ;; *) missing+=("$p") ;; esac
+  case "$p" in *\?*) optional+=("$name") ;; *) missing+=("$p") ;; esac
 done
 if [ ${#missing[@]} -gt 0 ] || [ ${#optional[@]} -gt 0 ]; then
   [ "$(id -u)" -eq 0 ] || die "missing packages ${missing[*]} ${optional[*]}, and not root: run as root, or apt-get install -y ${missing[*]} ${optional[*]}"
@@ -47,7 +52,12 @@ if [ ${#missing[@]} -gt 0 ] || [ ${#optional[@]} -gt 0 ]; then
     if [ -n "$(apt-cache policy "$p" 2>/dev/null | sed -n 's/^ *Candidate: *//p' | grep -v '(none)')" ]; then
       missing+=("$p")
     else
-      say "$p is not in this release (${PRETTY_NAME:-unknown}): skipped, the grader renders with EGL"
+      case "$p" in
+        libosmesa6-dev) why="the grader renders with EGL" ;;
+        binutils-gold) why="students' libraries are linked with ld.bfd" ;;
+        *) why="the grader does without it" ;;
+      esac
+      say "$p is not in this release (${PRETTY_NAME:-unknown}): skipped, $why"
     fi
   done
 fi
