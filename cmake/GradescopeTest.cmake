@@ -12,6 +12,6 @@ if(BUMPLAB_HAVE_SOLUTIONS)
             --work ${CMAKE_BINARY_DIR}/gradescope-test)
   # Its setup.sh's build compiles through the main build's ccache where there is one
   # (CMakeLists.txt): the zip's sources are the tree's.
-  set_tests_properties("gradescope autograder in a fake /autograder" PROPERTIES TIMEOUT 600
+  set_tests_properties("gradescope autograder in a fake /autograder" PROPERTIES TIMEOUT 600 COST 60
     ENVIRONMENT "BUMPLAB_CCACHE_DIR=${BUMPLAB_CCACHE_DIR}")
 endif()

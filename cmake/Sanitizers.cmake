@@ -12,7 +12,7 @@ set(sanitize_sh ${CMAKE_SOURCE_DIR}/fuzz/sanitize.sh)
 add_test(NAME "sanitize: build the ASan+UBSan tree"
   COMMAND bash ${sanitize_sh} build ${BUMPLAB_SANITIZE_DIR})
 set_tests_properties("sanitize: build the ASan+UBSan tree" PROPERTIES
-  FIXTURES_SETUP bumplab_sanitize SKIP_RETURN_CODE 77 TIMEOUT 900)
+  FIXTURES_SETUP bumplab_sanitize SKIP_RETURN_CODE 77 TIMEOUT 900 COST 200)
 if(BUMPLAB_CCACHE_DIR)  # it compiles through the main build's ccache folder (CMakeLists.txt)
   set_tests_properties("sanitize: build the ASan+UBSan tree" PROPERTIES
     ENVIRONMENT "BUMPLAB_CCACHE_DIR=${BUMPLAB_CCACHE_DIR}")

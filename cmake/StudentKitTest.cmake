@@ -16,5 +16,5 @@ if(BUMPLAB_HAVE_SOLUTIONS AND EXISTS ${CMAKE_SOURCE_DIR}/tools/student-kit/test_
             --root ${CMAKE_SOURCE_DIR} --build ${CMAKE_BINARY_DIR} --work ${CMAKE_BINARY_DIR}/student-kit-test --quick-build
             --ccache-dir "${BUMPLAB_CCACHE_DIR}" --build-type ${CMAKE_BUILD_TYPE})
   set_tests_properties("student kit: built, tested and checked like a student's copy"
-    PROPERTIES TIMEOUT 1500 LABELS kit)
+    PROPERTIES TIMEOUT 1500 LABELS kit COST 400)  # COST: started first (docs/performance.md)
 endif()

@@ -123,6 +123,7 @@ set_tests_properties("grader report.html loads in headless chromium" PROPERTIES 
 add_test(NAME "grader views: the same verdicts and pictures as cases made alone"
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_views.py --build ${CMAKE_BINARY_DIR}
           solutions h-view-infinite-loop)
+set_tests_properties("grader views: the same verdicts and pictures as cases made alone" PROPERTIES COST 50)
 
 add_test(NAME "grader reference cache: reused, and remade for a changed probe"
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_reference_cache.py --build ${CMAKE_BINARY_DIR})
@@ -141,7 +142,7 @@ endforeach()
 add_test(NAME "grader unpacks archives safely"
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_unpack.py)
 
-# Batch grading of a class (grader/batch.py): a class of 30 lab-01 submissions graded once
+# Batch grading of a class (grader/batch.py): a class of 18 lab-01 submissions graded once
 # (the fixture), then killed twice and resumed, and in three shards merged; both must equal
 # the uninterrupted run byte for byte.
 add_test(NAME "grader batch: grade a class"
@@ -150,9 +151,12 @@ add_test(NAME "grader batch: kill -9 twice and resume"
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_batch.py --build ${CMAKE_BINARY_DIR} resume)
 add_test(NAME "grader batch: shards merged"
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_batch.py --build ${CMAKE_BINARY_DIR} shards)
-set_tests_properties("grader batch: grade a class" PROPERTIES FIXTURES_SETUP bumplab_batch_class TIMEOUT 300)
+# COST: ctest -j starts the costliest tests first (a fresh clone has no timings of its own
+# yet), so that these and the kit's, the sanitized tree's and Gradescope's tests run beside
+# the many short ones instead of after them.
+set_tests_properties("grader batch: grade a class" PROPERTIES FIXTURES_SETUP bumplab_batch_class TIMEOUT 300 COST 150)
 set_tests_properties("grader batch: kill -9 twice and resume" "grader batch: shards merged"
-  PROPERTIES FIXTURES_REQUIRED bumplab_batch_class TIMEOUT 300)
+  PROPERTIES FIXTURES_REQUIRED bumplab_batch_class TIMEOUT 300 COST 100)
 
 # The shipped reference data (grader/reference/, the self-check's): small, no copies, one
 # folder per probe case with the outputs read, current, and a stale index refused.

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Batch grading (grader/batch.py) loses nothing: a class of 30 lab-01 submissions.
+"""Batch grading (grader/batch.py) loses nothing: a class of 18 lab-01 submissions.
 
   test_batch.py --build BUILD class     generate the class, grade it uninterrupted into A
   test_batch.py --build BUILD resume    grade into B, killing the whole batch (SIGKILL to its
@@ -28,7 +28,7 @@ import zipfile
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 LAB = "01-normalization-cubemap"
 BATCH = os.path.join(ROOT, "grader", "batch.py")
-N = 30
+N = 18  # the special entries below, the rest plain copies: enough to kill a run twice midway
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.dont_write_bytecode = True
 from run_corpus import entry_files  # noqa: E402  the corpus's entries, patches applied
@@ -60,9 +60,9 @@ def files_of(kind):
 
 
 # id -> kind; the ids are not in shard order, and a few are archives.
-KINDS = ["solution"] * 15 + ["stub-cubemap"] * 3 + ["stub-shader"] * 2 + ["face-flipped"] * 3 + \
+KINDS = ["solution"] * 5 + ["stub-cubemap"] * 2 + ["stub-shader"] + ["face-flipped"] * 3 + \
         ["shader-no-expand", "rounding", "compile-error", "empty", "solution", "face-flipped", "solution"]
-ARCHIVE = {28: "tar.gz", 29: "zip"}  # a correct one and one with a flipped face
+ARCHIVE = {16: "tar.gz", 17: "zip"}  # a correct one and one with a flipped face
 
 
 def make_class(folder):
@@ -186,8 +186,8 @@ def test_resume(build, here):
     ids = json.loads(read(os.path.join(here, "ids.json"), "r"))
     class_dir, A, B = (os.path.join(here, x) for x in ("class", "A", "B"))
     shutil.rmtree(B, ignore_errors=True)
-    run_until(build, class_dir, B, 5)
-    run_until(build, class_dir, B, 15)
+    run_until(build, class_dir, B, 4)
+    run_until(build, class_dir, B, 10)
     r = grade(build, class_dir, B)
     if "removed the leftovers of an interrupted run" not in r.stderr or "kept 1" not in r.stderr:
         fail(f"the resumed run did not say what it cleaned and kept:\n{r.stderr}")
