@@ -156,7 +156,7 @@ def slow_parts(build, tmp, sub, out):
     cold_env = dict(os.environ, BUMPLAB_REFERENCE_CACHE=cache)
     cold = grader(build, "grade", sub, "--out", out + "-cold", "--jobs", "2", env=cold_env)
     row("grading 1 full submission, cold reference cache, --jobs 2", cold, "s",
-        note="the build is done; the reference's 90 probe runs are not cached yet")
+        note="the build is done; none of the reference's probe runs is cached yet")
 
     # A class: the corpus' wrong submissions and correct ones, round robin.
     wrong = wrong_submissions()
