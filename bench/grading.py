@@ -102,7 +102,7 @@ def main():
         baseline = (f"every render case a run of its own {fmt(statistics.median(no_views))} s; "
                     f"and shaders compiled in every render case {fmt(statistics.median(no_cache))} s")
         if not args.quick:
-            base_env = dict(os.environ, BUMPLAB_PROBE_BATCH="0", BUMPLAB_SHADER_CACHE="0")
+            base_env = dict(os.environ, BUMPLAB_PROBE_BATCH="0", BUMPLAB_SHADER_CACHE="0", BUMPLAB_VIEWS="0")
             base = [grader(build, "grade", sub, "--out", out + "-base", "--jobs", "2", env=base_env) for _ in range(runs)]
             baseline += f"; one probe process per case {fmt(statistics.median(base))} s"
         load = f"load {load_before:.1f} -> {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs"
