@@ -136,8 +136,10 @@ fs::path find_labs_root(const fs::path& submission);
 // which the student kit leaves out) are not among them: no lab header includes them.
 std::vector<std::string> compile_headers(const Config& cfg, const LabInfo& lab);
 
+// Stages the submission and compiles its labs, `jobs` at a time; with `want_identity`, asks
+// the renderer's identity (renderer_identity) beside the compiles.
 Stage stage_and_compile(const Config& cfg, const std::vector<LabInfo>& labs, const fs::path& submission,
-                        const fs::path& work, int jobs);
+                        const fs::path& work, int jobs, bool want_identity);
 
 struct ProbeRun {
     bool ok = false;

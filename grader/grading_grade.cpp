@@ -82,7 +82,8 @@ grader::Report grade(const Config& cfg, const Options& opt) {
     std::vector<LabInfo> labs;
     for (const auto& lab : cfg.labs)
         if (selected(opt, lab)) labs.push_back(lab);
-    const Stage st = stage_and_compile(cfg, labs, fs::absolute(opt.submission), work, std::max(1, opt.jobs));
+    const Stage st = stage_and_compile(cfg, labs, fs::absolute(opt.submission), work, std::max(1, opt.jobs),
+                                       opt.shipped_reference.empty());
     timings.add("compile", since(start));
     report.ignored_files = st.ignored;
     if (st.taken == 0 && !opt.public_only) {
@@ -95,7 +96,6 @@ grader::Report grade(const Config& cfg, const Options& opt) {
     const char* cache_env = std::getenv("BUMPLAB_REFERENCE_CACHE");
     Reference ref{cfg, opt.shipped_reference,
                   cache_env && *cache_env ? fs::path(cache_env) : fs::path(cfg.build_dir) / "grader" / "reference-cache"};
-    if (opt.shipped_reference.empty()) renderer_identity(cfg);  // once, before the threads start
     report.notes.push_back(grader::sandbox_note());  // which sandbox: bubblewrap, or limits only
     // An instructor grading others' code is told on the terminal, not only in the report (a
     // student's self-check runs the student's own code).

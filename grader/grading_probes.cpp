@@ -226,7 +226,9 @@ void run_batch(const Config& cfg, const std::vector<ProbeJob>& jobs, Prefetched&
 }
 
 std::string renderer_identity(const Config& cfg) {
+    static std::mutex mutex;  // asked beside the compiles; the labs' threads read it later
     static std::string id;
+    std::lock_guard<std::mutex> lock(mutex);
     if (!id.empty()) return id;
     const fs::path tmp = fs::temp_directory_path() / ("bumplab-grader-info-" + std::to_string(::getpid()));
     fs::create_directories(tmp);

@@ -61,7 +61,7 @@ std::vector<std::string> compile_headers(const Config& cfg, const LabInfo& lab) 
 }
 
 Stage stage_and_compile(const Config& cfg, const std::vector<LabInfo>& labs, const fs::path& submission,
-                        const fs::path& work, int jobs) {
+                        const fs::path& work, int jobs, bool want_identity) {
     Stage st;
     const fs::path root = find_labs_root(submission);
     // Ignored means named by no lab's manifest (not merely outside the labs graded now).
@@ -178,8 +178,22 @@ Stage stage_and_compile(const Config& cfg, const std::vector<LabInfo>& labs, con
             st.compile_error[lab.folder] = text;
         }
     };
-    // Labs compile independently (a lab's library finds the labs it uses when it is loaded).
-    parallel_for(labs.size(), jobs, [&](std::size_t k) { compile(labs[k]); });
+    // Labs compile independently (a lab's library finds the labs it uses when it is loaded),
+    // the largest sources first, so that the last compile to end is a short one; the
+    // renderer's identity (a process of its own, asked once a grading) goes beside them.
+    std::vector<std::pair<std::uintmax_t, std::size_t>> order;  // (bytes of .cpp, lab)
+    for (std::size_t k = 0; k < labs.size(); ++k) {
+        std::uintmax_t bytes = 0;
+        for (const auto& f : labs[k].files)
+            if (f.size() > 4 && f.substr(f.size() - 4) == ".cpp") bytes += fs::file_size(work / "labs" / labs[k].folder / f, ec);
+        order.push_back({bytes, k});
+    }
+    std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    const std::size_t tasks = labs.size() + (want_identity ? 1 : 0);
+    parallel_for(tasks, jobs, [&](std::size_t k) {
+        if (k < labs.size()) compile(labs[order[k].second]);
+        else renderer_identity(cfg);
+    });
     return st;
 }
 
