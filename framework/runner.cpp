@@ -56,12 +56,8 @@ static Image render_frame(Scene& scene, const SceneDefaults& defaults, const Set
 Image render_offscreen(Scene& scene, const SceneContext& ctx, int width, int height, double time,
                        const std::string& backend, const std::optional<OrbitCamera>& camera,
                        RendererInfo* made_by) {
-    auto gl = create_offscreen_context(backend);
-    if (made_by) *made_by = gl->info();
-    SceneDefaults defaults = scene.defaults();
-    if (camera) defaults.camera = *camera;
-    scene.init(ctx);
-    return render_frame(scene, defaults, ctx.settings, width, height, time);
+    const View view{width, height, time, camera.value_or(scene.defaults().camera), ctx.settings};
+    return render_offscreen_views(scene, ctx, {view}, backend, made_by).front();
 }
 
 std::vector<Image> render_offscreen_views(Scene& scene, const SceneContext& ctx, const std::vector<View>& views, const std::string& backend,

@@ -148,10 +148,11 @@ grader::Report grade(const Config& cfg, const Options& opt) {
         // often): that run is the reference's code on the reference's data, kept in the
         // reference cache (its key holds the inputs' bytes), so it is not made again for each
         // submission. Returns the reference's inputs then, else nothing.
-        auto data_is_the_references = [&](const RubricTest& t, const std::map<std::string, std::string>& inputs)
+        // Asked when the wave's batches are made and again when the test is graded: the files
+        // are compared once (by test, under `mutex`).
+        std::map<std::string, std::optional<std::map<std::string, std::string>>> compared;
+        auto compare_with_references = [&](const RubricTest& t, const std::map<std::string, std::string>& inputs)
             -> std::optional<std::map<std::string, std::string>> {
-            // Not for the shipped data: it holds each test's run on the reference's own data only.
-            if (t.run_with != "reference" || inputs.empty() || !ref.shipped.empty()) return std::nullopt;
             const json wanted_inputs = t.spec.at("case").value("inputs", json::object());
             std::map<std::string, std::string> theirs;
             {
@@ -168,6 +169,18 @@ grader::Report grade(const Config& cfg, const Options& opt) {
             for (const auto& [name, file] : inputs)
                 if (!theirs.count(name) || read_file(file) != read_file(theirs.at(name))) return std::nullopt;
             return theirs;
+        };
+        auto data_is_the_references = [&](const RubricTest& t, const std::map<std::string, std::string>& inputs)
+            -> std::optional<std::map<std::string, std::string>> {
+            // Not for the shipped data: it holds each test's run on the reference's own data only.
+            if (t.run_with != "reference" || inputs.empty() || !ref.shipped.empty()) return std::nullopt;
+            {
+                std::lock_guard<std::mutex> lock(mutex);
+                if (const auto it = compared.find(t.name); it != compared.end()) return it->second;
+            }
+            const auto theirs = compare_with_references(t, inputs);
+            std::lock_guard<std::mutex> lock(mutex);
+            return compared.emplace(t.name, theirs).first->second;
         };
         // The run that is judged: the submission's code, or for a test run "with the
         // reference", the reference's code on the submission's data.
@@ -285,8 +298,9 @@ grader::Report grade(const Config& cfg, const Options& opt) {
                 const ProbeRun shared = run_once(first_job(t, inputs));
                 const std::string name = "render-" + std::to_string(member->second.view);
                 if (shared.ok && shared.outputs.items.count(name)) {
-                    student = shared;
-                    student.outputs.items = {{"render", shared.outputs.items.at(name)}};
+                    student.ok = true, student.dir = shared.dir, student.log = shared.log;
+                    student.outputs.renderer = shared.outputs.renderer;
+                    student.outputs.items = {{"render", shared.outputs.items.at(name)}};  // this view's only
                     student.renamed = {{"render", name}};
                 } else {
                     student = run_once(student_job(t, inputs));
