@@ -84,6 +84,7 @@ endif()
 # In the instructors' tree labs/ holds the shipped stubs, whose tests must fail cleanly.
 option(BUMPLAB_EXPECT_STUBS "labs/ holds the shipped stubs (their tests must fail, cleanly)" ${BUMPLAB_HAVE_SOLUTIONS})
 
+include(cmake/BuildPaths.cmake)  # the folders the demos and tests find their files in
 add_subdirectory(framework)
 include(cmake/AddLab.cmake)
 # The instructors' code beyond solutions/ (lab 05's method on threads), where the tree has it:

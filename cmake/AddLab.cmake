@@ -42,7 +42,8 @@ function(add_lab folder)
   set_target_properties(${id}_scene PROPERTIES POSITION_INDEPENDENT_CODE ON)  # also in liblabNN_probe.so
   target_include_directories(${id}_scene PUBLIC ${scene_dir} ${BUMPLAB_SCENES_DIR})
   target_link_libraries(${id}_scene PUBLIC bumplab_gl)
-  target_compile_definitions(${id}_scene PUBLIC BUMPLAB_COMMON_DIR="${BUMPLAB_SCENES_DIR}/common")
+  # scenes/common for the scene's code, in every program that links the scene's objects.
+  bumplab_build_paths(${id}_scene COMMON_DIR "${BUMPLAB_SCENES_DIR}/common")
   foreach(used ${LAB_USES})
     get_property(used_dir GLOBAL PROPERTY BUMPLAB_LAB_${used}_DIR)
     target_include_directories(${id}_scene PUBLIC ${used_dir})
@@ -73,8 +74,8 @@ function(add_lab folder)
 
     add_executable(${id}${suffix} ${BUMPLAB_SCENES_DIR}/lab_main.cpp)
     target_link_libraries(${id}${suffix} PRIVATE ${id}_scene ${id}${suffix}_code)
-    target_compile_definitions(${id}${suffix} PRIVATE
-      BUMPLAB_PROGRAM="${id}${suffix}" BUMPLAB_LAB_DIR="${tree_dir}" BUMPLAB_SCENE_DIR="${scene_dir}")
+    target_compile_definitions(${id}${suffix} PRIVATE BUMPLAB_PROGRAM="${id}${suffix}")
+    bumplab_build_paths(${id}${suffix} LAB_DIR "${tree_dir}" SCENE_DIR "${scene_dir}")
 
     foreach(kind TESTS GL_TESTS)
       if(NOT LAB_${kind})
@@ -90,8 +91,7 @@ function(add_lab folder)
       list(TRANSFORM LAB_${kind} PREPEND ${scene_dir}/ OUTPUT_VARIABLE test_sources)
       add_executable(${exe} ${test_sources})
       target_link_libraries(${exe} PRIVATE ${id}_scene ${id}${suffix}_code bumplab_test_main)
-      target_compile_definitions(${exe} PRIVATE
-        BUMPLAB_LAB_DIR="${tree_dir}" BUMPLAB_SCENE_DIR="${scene_dir}")
+      bumplab_build_paths(${exe} LAB_DIR "${tree_dir}" SCENE_DIR "${scene_dir}")
       if(kind STREQUAL "TESTS" AND LAB_TEST_LINK)
         target_link_libraries(${exe} PRIVATE ${LAB_TEST_LINK})
         set_target_properties(${exe} PROPERTIES ENABLE_EXPORTS ON)
@@ -162,8 +162,7 @@ function(bumplab_add_probe folder nn student_cpp probe_sources uses trees)
     target_include_directories(${id}_probe_lib PRIVATE ${used_dir})
     target_link_libraries(${id}_probe_lib PRIVATE lab${used}_student_shared)
   endforeach()
-  target_compile_definitions(${id}_probe_lib PRIVATE
-    BUMPLAB_SCENE_DIR="${scene_dir}" BUMPLAB_COMMON_DIR="${BUMPLAB_SCENES_DIR}/common")
+  bumplab_build_paths(${id}_probe_lib SCENE_DIR "${scene_dir}")  # COMMON_DIR: the scene's objects
   # No run path: the grader says where the lab's library is (LD_LIBRARY_PATH), and a probe
   # started without it fails at once instead of quietly loading the stubs.
   set_target_properties(${id}_probe_lib PROPERTIES SKIP_BUILD_RPATH ON OUTPUT_NAME ${id}_probe

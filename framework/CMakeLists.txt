@@ -92,8 +92,7 @@ doctest_discover_tests(framework_test TEST_PREFIX "framework: ")
 add_executable(meshio_test meshio_test.cpp)
 target_link_libraries(meshio_test PRIVATE bumplab_meshio bumplab_test_main TinyGLTF::TinyGLTF
   nlohmann_json::nlohmann_json)
-target_compile_definitions(meshio_test PRIVATE
-  BUMPLAB_GLTF_ASSETS="${CMAKE_SOURCE_DIR}/../shared/assets/gltf")
+bumplab_build_paths(meshio_test GLTF_ASSETS "${CMAKE_SOURCE_DIR}/../shared/assets/gltf")
 # A reader that blocks (a FIFO opened by a library's own file callbacks) fails in two minutes,
 # not at ctest's default of 25 (each case takes well under a second).
 doctest_discover_tests(meshio_test TEST_PREFIX "meshio: " PROPERTIES TIMEOUT 120)
@@ -121,10 +120,10 @@ if(TARGET bumplab_mikktspace)
   endif()
   add_executable(mikktspace_test mikktspace_test.cpp)
   target_link_libraries(mikktspace_test PRIVATE bumplab_mikktspace bumplab_meshio bumplab_test_main)
-  target_compile_definitions(mikktspace_test PRIVATE BUMPLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-    BUMPLAB_GLTF_ASSETS="${CMAKE_SOURCE_DIR}/../shared/assets/gltf"
-    BUMPLAB_NODE="${BUMPLAB_NODE_EXECUTABLE}" BUMPLAB_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}"
-    BUMPLAB_LAB_MESHES="${CMAKE_BINARY_DIR}/lab_meshes")
+  target_compile_definitions(mikktspace_test PRIVATE BUMPLAB_NODE="${BUMPLAB_NODE_EXECUTABLE}")
+  bumplab_build_paths(mikktspace_test SOURCE_DIR "${CMAKE_SOURCE_DIR}"
+    GLTF_ASSETS "${CMAKE_SOURCE_DIR}/../shared/assets/gltf" TEST_TMP "${CMAKE_CURRENT_BINARY_DIR}"
+    LAB_MESHES "${CMAKE_BINARY_DIR}/lab_meshes")
   # The labs' meshes it compares on, exported by the solutions (run, not linked: the framework
   # links no lab library; the fixture is scenes/CMakeLists.txt's). Without the solutions the
   # comparison has the Khronos models and the generated meshes only.

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "framework/build_paths.hpp"
 #include "framework/error.hpp"
 
 namespace fs = std::filesystem;

@@ -27,6 +27,7 @@
 
 #include <unistd.h>
 
+#include "framework/build_paths.hpp"
 #include "framework/error.hpp"
 #include "framework/meshio.hpp"
 

@@ -17,6 +17,7 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+include(${SRC}/cmake/BuildPaths.cmake)  # bumplab_build_paths: the tests' folders
 
 find_package(PkgConfig REQUIRED)
 find_package(glm REQUIRED)
@@ -85,7 +86,7 @@ target_link_libraries(san_test_main PRIVATE doctest::doctest)
 add_executable(framework_test ${SRC}/framework/image_test.cpp ${SRC}/framework/mesh_test.cpp
   ${SRC}/framework/camera_test.cpp ${SRC}/framework/options_test.cpp)
 add_executable(meshio_test ${SRC}/framework/meshio_test.cpp)
-target_compile_definitions(meshio_test PRIVATE BUMPLAB_GLTF_ASSETS="${SRC}/../shared/assets/gltf")
+bumplab_build_paths(meshio_test GLTF_ASSETS "${SRC}/../shared/assets/gltf")
 set(tests framework_test meshio_test)
 
 # The labs' solution code and their pure tests (solutions/ is absent in a student's copy).
@@ -113,8 +114,8 @@ foreach(folder ${lab_dirs})
   add_executable(lab${nn}_test ${test_cpp})
   # Later labs call earlier ones (lab 06 uses lab 05): link every lab's code, in order.
   target_link_libraries(lab${nn}_test PRIVATE ${lab_libs} ${lab_libs})
-  target_compile_definitions(lab${nn}_test PRIVATE BUMPLAB_LAB_DIR="${SRC}/solutions/${folder}"
-    BUMPLAB_SCENE_DIR="${scenes}/${folder}" BUMPLAB_COMMON_DIR="${scenes}/common")
+  bumplab_build_paths(lab${nn}_test LAB_DIR "${SRC}/solutions/${folder}"
+    SCENE_DIR "${scenes}/${folder}" COMMON_DIR "${scenes}/common")
   list(APPEND tests lab${nn}_test)
 endforeach()
 

@@ -2,6 +2,7 @@
 #include <optional>
 #include <string>
 
+#include "framework/build_paths.hpp"
 #include "framework/error.hpp"
 #include "framework/runner.hpp"
 #include "grader/probe.hpp"

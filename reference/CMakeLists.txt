@@ -12,13 +12,13 @@ target_compile_options(bumplab_tangents PRIVATE -Wall -Wextra)
 # the solutions only the thread-count and determinism tests are compiled.
 add_executable(tangents_test tangents_test.cpp)
 target_link_libraries(tangents_test PRIVATE bumplab_tangents bumplab_meshio bumplab_test_main)
-target_compile_definitions(tangents_test PRIVATE BUMPLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  BUMPLAB_GLTF_ASSETS="${CMAKE_SOURCE_DIR}/../shared/assets/gltf")
+set(paths SOURCE_DIR "${CMAKE_SOURCE_DIR}" GLTF_ASSETS "${CMAKE_SOURCE_DIR}/../shared/assets/gltf")
 if(EXISTS ${BUMPLAB_SOLUTIONS_DIR}/04-torus AND EXISTS ${BUMPLAB_SOLUTIONS_DIR}/05-lengyel
    AND EXISTS ${BUMPLAB_SOLUTIONS_DIR}/06-glusphere)
   target_link_libraries(tangents_test PRIVATE lab04_solution_code lab06_solution_code)
-  target_compile_definitions(tangents_test PRIVATE BUMPLAB_LAB_REFERENCE=1
-    BUMPLAB_LAB_MESHES="${CMAKE_BINARY_DIR}/lab_meshes")
+  target_compile_definitions(tangents_test PRIVATE BUMPLAB_LAB_REFERENCE=1)
+  list(APPEND paths LAB_MESHES "${CMAKE_BINARY_DIR}/lab_meshes")
   set(mesh_fixture FIXTURES_REQUIRED lab_meshes)  # the labs' meshes, scenes/CMakeLists.txt
 endif()
+bumplab_build_paths(tangents_test ${paths})
 doctest_discover_tests(tangents_test TEST_PREFIX "reference: " PROPERTIES ${mesh_fixture})

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "framework/build_paths.hpp"
 #include "framework/error.hpp"
 #include "framework/meshio.hpp"
 

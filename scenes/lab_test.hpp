@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "framework/build_paths.hpp"
 #include "framework/runner.hpp"
 
 std::unique_ptr<bumplab::Scene> make_lab_scene();

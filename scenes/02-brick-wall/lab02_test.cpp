@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "framework/build_paths.hpp"
 #include "lab02.hpp"
 
 namespace {

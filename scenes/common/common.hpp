@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "framework/build_paths.hpp"
 #include "framework/gpu_mesh.hpp"
 #include "framework/image.hpp"
 #include "framework/mesh.hpp"
