@@ -3,9 +3,9 @@ and a student's self-check after an edit.
 
 Figures (docs/performance.md):
   grading 1 full submission, warm, --jobs 2      target <= 5 s; baselines, interleaved: every render
-                                                 case a run of its own (BUMPLAB_VIEWS=0), that and
-                                                 each render case compiling its shaders
-                                                 (BUMPLAB_SHADER_CACHE=0), and (full run) every case
+                                                 case a run of its own (BUMPLAB_VIEWS=0), and (full
+                                                 run) that with each render case compiling its
+                                                 shaders (BUMPLAB_SHADER_CACHE=0) and every case
                                                  in a probe process of its own (BUMPLAB_PROBE_BATCH=0)
   grading ... stage NAME                          where the time went (OUT/timings.json)
   grading 1 correct submission written differently
@@ -97,10 +97,12 @@ def main():
         for _ in range(runs):
             warm.append(grader(build, "grade", sub, "--out", out, "--jobs", "2"))
             no_views.append(grader(build, "grade", sub, "--out", out + "-noviews", "--jobs", "2", env=views_env))
-            no_cache.append(grader(build, "grade", sub, "--out", out + "-nocache", "--jobs", "2", env=uncached_env))
+            if not args.quick:  # the scheme before the views' scheme: the full run only
+                no_cache.append(grader(build, "grade", sub, "--out", out + "-nocache", "--jobs", "2", env=uncached_env))
         stages = json.load(open(os.path.join(out, "timings.json")))
-        baseline = (f"every render case a run of its own {fmt(statistics.median(no_views))} s; "
-                    f"and shaders compiled in every render case {fmt(statistics.median(no_cache))} s")
+        baseline = f"every render case a run of its own {fmt(statistics.median(no_views))} s"
+        if no_cache:
+            baseline += f"; and shaders compiled in every render case {fmt(statistics.median(no_cache))} s"
         if not args.quick:
             base_env = dict(os.environ, BUMPLAB_PROBE_BATCH="0", BUMPLAB_SHADER_CACHE="0", BUMPLAB_VIEWS="0")
             base = [grader(build, "grade", sub, "--out", out + "-base", "--jobs", "2", env=base_env) for _ in range(runs)]

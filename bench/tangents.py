@@ -62,7 +62,8 @@ def main():
     if not os.path.exists(exe):
         log(f"tangents: {exe} is missing (does the build have libbenchmark-dev and reference/tangents.cpp?)")
         return 1
-    cmd = [exe, "--benchmark_format=json", "--benchmark_repetitions=3",
+    repetitions = 2 if args.quick else 3
+    cmd = [exe, "--benchmark_format=json", f"--benchmark_repetitions={repetitions}",
            "--benchmark_min_time=" + ("0.05" if args.quick else "0.2")]
     if args.quick:
         cmd.append("--quick")
@@ -121,7 +122,7 @@ def main():
             cpu = cpu_mtri(r)
             note = (f"{fmt(cpu)} Mtri per CPU-second (all threads){straight_cpu}; threads used "
                     f"{int(r['threads_used'])}, spilled {int(r['spilled'])}, rescanned "
-                    f"{int(r['rescanned'])}; best of 3; {load}")
+                    f"{int(r['rescanned'])}; best of {repetitions}; {load}")
             row(f"tangents {label} {threads} thread{'s' if threads > 1 else ''}", value, "Mtri/s",
                 target, baseline, note)
             if r["max_diff"] >= 0:  # -1: no reference linked (no solutions/)

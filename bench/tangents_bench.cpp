@@ -280,13 +280,14 @@ int main(int argc, char** argv) {
         }
     }
 
-    // The size curve on the grid (quick: enough for the linearity figure), the other shapes
-    // at fewer sizes; 3 and 4 threads (more than this machine's cores, maybe) at 2M only.
+    // The size curve on the grid (quick: the sizes of the target rows, 2M, and of the
+    // linearity figure, 1M and 4M), the other shapes at fewer sizes (quick: 2M); 3 and 4
+    // threads (more than this machine's cores, maybe) at 2M only.
     const std::vector<std::size_t> curve =
-        quick ? std::vector<std::size_t>{10000, 100000, 1000000, 2000000, 4000000}
+        quick ? std::vector<std::size_t>{1000000, 2000000, 4000000}
               : std::vector<std::size_t>{10000, 40000, 100000, 250000, 1000000, 2000000, 4000000};
     const std::vector<std::size_t> others =
-        quick ? std::vector<std::size_t>{100000, 2000000} : curve;
+        quick ? std::vector<std::size_t>{2000000} : curve;
     for (const char* shape : {"grid", "torus", "sphere"})
         for (std::size_t n : std::string(shape) == "grid" ? curve : others) {
             std::vector<unsigned> threads{1, 2};
