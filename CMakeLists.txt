@@ -71,6 +71,21 @@ endif()
 pkg_check_modules(EGL IMPORTED_TARGET egl)
 find_program(GLAD_EXECUTABLE glad REQUIRED)
 find_program(XVFB_RUN xvfb-run)
+# The interpreter of the tests and tools written in Python: the one `python3` runs, named by its
+# own path (sys.executable). Where PATH holds a version manager's shim instead (pyenv's is a
+# shell script: about 0.4 s a start on the 2-core machine against 0.1 s) the suite, which starts
+# Python some two hundred times, would pay it each time. -DPython3_EXECUTABLE=... picks another.
+if(NOT Python3_EXECUTABLE)
+  find_program(BUMPLAB_PYTHON3_IN_PATH python3)
+  if(BUMPLAB_PYTHON3_IN_PATH)
+    execute_process(COMMAND "${BUMPLAB_PYTHON3_IN_PATH}" -c "import sys; print(sys.executable)"
+                    OUTPUT_VARIABLE interpreter OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE rc)
+    if(rc EQUAL 0 AND EXISTS "${interpreter}")
+      set(Python3_EXECUTABLE "${interpreter}" CACHE FILEPATH "the Python interpreter of the tests (CMakeLists.txt)")
+    endif()
+  endif()
+endif()
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
 include(CTest)
 include(doctest)
 
