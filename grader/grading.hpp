@@ -24,6 +24,7 @@
 #include <sys/statvfs.h>
 #include <thread>
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
@@ -302,6 +303,72 @@ struct Reference {
         return ProbeJob{&lab, t.spec.at("case"), cfg.source_dir + "/solutions/" + lab.folder, {cfg.solution_lib_dir}, inputs, tmp, {}};
     }
 
+    // Graders side by side (a class graded two at a time, ctest -j) often lack the same entry
+    // at once (a cold cache: the first submissions, a fresh build's tests). Each entry has a
+    // lock file beside it (DIR.lock, flock): the grading that makes an entry holds its lock
+    // from the moment it puts the run into a batch (claim) until the entry is in place
+    // (settle), and one that wants an entry another holds waits for it in get() and then reads
+    // it, instead of making it a second time. A claim is held only while this grading's own
+    // batches run, which wait for nothing, so no two gradings wait for each other. The kernel
+    // drops the locks of a grader that dies.
+    std::mutex claims_mutex{};
+    std::map<std::string, int> claims{};  // entry -> the descriptor of its lock, held by this grading
+
+    static int lock_entry(const fs::path& dir, bool wait) {
+        const int fd = ::open((dir.string() + ".lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+        if (fd < 0) return -1;  // no lock (a read-only cache folder): the entry is made anyway
+        while (::flock(fd, wait ? LOCK_EX : LOCK_EX | LOCK_NB) != 0) {
+            if (errno == EINTR) continue;
+            ::close(fd);
+            return -2;  // held by another grading
+        }
+        return fd;
+    }
+
+    // Called when a wave's batches are made: whether this grading makes the entry in them
+    // (false: another grading is making it, or this one already is).
+    bool claim(const LabInfo& lab, const RubricTest& t, const std::map<std::string, std::string>& inputs) {
+        const fs::path dir = dir_for(lab, t, inputs);
+        std::lock_guard<std::mutex> lock(claims_mutex);
+        if (claims.count(dir.string())) return false;
+        std::error_code ec;
+        fs::create_directories(dir.parent_path(), ec);  // where it cannot, no lock (lock_entry)
+        const int fd = lock_entry(dir, false);
+        if (fd == -2) return false;
+        if (fs::exists(dir / "out" / "manifest.json")) {  // made meanwhile
+            if (fd >= 0) ::close(fd);
+            return false;
+        }
+        claims[dir.string()] = fd;
+        return true;
+    }
+
+    // After the batches: each claimed entry whose run ended well is put in place, and its
+    // lock released (a failed run is left to get(), which reports it).
+    void settle(const ProbeJob& job, const Prefetched& done) {
+        const std::string tmp = job.dir.string();
+        const fs::path dir = tmp.substr(0, tmp.rfind(".tmp."));
+        int fd = -1;
+        {
+            std::lock_guard<std::mutex> lock(claims_mutex);
+            const auto it = claims.find(dir.string());
+            if (it == claims.end()) return;
+            fd = it->second;
+            claims.erase(it);
+        }
+        if (done.count(tmp)) {
+            const ProbeRun pr = run_probe(cfg, job, &done);
+            if (pr.ok) put_in_place(pr.dir, dir);
+        }
+        if (fd >= 0) ::close(fd);
+    }
+
+    static void put_in_place(const fs::path& tmp, const fs::path& dir) {
+        std::error_code ec;
+        fs::rename(tmp, dir, ec);
+        if (ec) fs::remove_all(tmp, ec);  // another grader was first: its entry is the same
+    }
+
     ProbeRun get(const LabInfo& lab, const RubricTest& t, const std::map<std::string, std::string>& inputs,
                  const Prefetched* done = nullptr) {
         if (!shipped.empty()) {
@@ -316,25 +383,35 @@ struct Reference {
             return pr;
         }
         const fs::path dir = dir_for(lab, t, inputs);
-        if (fs::exists(dir / "out" / "manifest.json")) {
-            ProbeRun pr;
+        auto cached = [&](ProbeRun& pr) {
+            if (!fs::exists(dir / "out" / "manifest.json")) return false;
             pr.dir = dir;
             pr.outputs = grader::read_outputs((dir / "out").string());
             pr.ok = pr.outputs.error.empty();
-            if (pr.ok) return pr;
+            return pr.ok;
+        };
+        ProbeRun pr;
+        if (cached(pr)) return pr;
+        // Not there: wait for the grading that makes it, if one does, and look again.
+        std::error_code ec;
+        fs::create_directories(dir.parent_path(), ec);
+        const int fd = lock_entry(dir, true);
+        if (cached(pr)) {
+            if (fd >= 0) ::close(fd);
+            return pr;
         }
         // Computed in a private folder and renamed into place, so graders running side by side
         // (a batch, ctest -j) never see half an entry.
-        ProbeRun pr = run_probe(cfg, job(lab, t, inputs), done);
+        pr = run_probe(cfg, job(lab, t, inputs), done);
         const fs::path tmp = pr.dir;
         if (!pr.ok) {
+            if (fd >= 0) ::close(fd);
             pr.verdict = "the reference itself failed (" + pr.verdict + "): " + pr.log;
             fs::remove_all(tmp);
             return pr;
         }
-        std::error_code ec;
-        fs::rename(tmp, dir, ec);
-        if (ec) fs::remove_all(tmp);  // another grader was first: its entry is the same
+        put_in_place(tmp, dir);
+        if (fd >= 0) ::close(fd);
         pr.dir = dir;
         pr.outputs = grader::read_outputs((dir / "out").string());
         pr.ok = pr.outputs.error.empty();

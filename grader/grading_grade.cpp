@@ -384,6 +384,7 @@ grader::Report grade(const Config& cfg, const Options& opt) {
             // The wave's probe runs, made ahead: the references the cache lacks, then the
             // submission's runs, each tree's cases in `jobs` batches side by side.
             std::vector<std::vector<ProbeJob>> batches;
+            std::vector<ProbeJob> claimed;  // the reference runs this grading makes for the cache
             if (probe_batches_enabled()) {
                 std::vector<ProbeJob> reference_jobs, student_jobs, by_reference_jobs;
                 for (std::size_t i : todo) {
@@ -396,9 +397,13 @@ grader::Report grade(const Config& cfg, const Options& opt) {
                     // never asks for it: made here, it would be left in the cache as a .tmp folder).
                     if (st.compile_error.count(lab.folder) && !by_reference) continue;
                     const auto ref_inputs = by_reference ? std::map<std::string, std::string>{} : inputs;
-                    if (ref.needs_run(lab, t, ref_inputs)) reference_jobs.push_back(ref.job(lab, t, ref_inputs));
+                    // A reference run the cache lacks: made here unless another grading is
+                    // making it (claim), whose entry grade_test then waits for.
+                    if (ref.needs_run(lab, t, ref_inputs) && ref.claim(lab, t, ref_inputs))
+                        reference_jobs.push_back(ref.job(lab, t, ref_inputs));
                     if (const auto theirs = data_is_the_references(t, inputs)) {
-                        if (ref.needs_run(lab, t, *theirs)) reference_jobs.push_back(ref.job(lab, t, *theirs));
+                        if (ref.needs_run(lab, t, *theirs) && ref.claim(lab, t, *theirs))
+                            reference_jobs.push_back(ref.job(lab, t, *theirs));
                         continue;
                     }
                     auto& group = by_reference ? by_reference_jobs : student_jobs;
@@ -413,8 +418,13 @@ grader::Report grade(const Config& cfg, const Options& opt) {
                         for (std::size_t k = b; k < group->size(); k += n) batches.back().push_back((*group)[k]);
                     }
                 }
+                claimed = std::move(reference_jobs);
             }
             parallel_for(batches.size(), jobs, [&](std::size_t k) { run_batch(cfg, batches[k], done, mutex); });
+            // The reference's new entries in place, and their locks released, before any test
+            // of the wave waits for another grading's.
+            for (const ProbeJob& job : claimed) ref.settle(job, done);
+            claimed.clear();
             parallel_for(todo.size(), jobs, [&](std::size_t k) {
                 const RubricTest& t = tests[todo[k]];
                 try {

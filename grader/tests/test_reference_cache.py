@@ -10,6 +10,9 @@ configuration whose lab 01 probe is a copy of the build's:
   3. the probe copy changed (a byte appended: an ELF file runs the same with trailing bytes, as
      a probe rebuilt from an edited scene or framework would not): every test gets a new entry,
      made by the changed probe, rather than the entry that the old probe made.
+  4. the probe changed again, and two graders started at once: each entry is made by one of
+     them (the other waits for it), so together they make the probe runs of one cold grading
+     and one warm one, not of two cold ones.
 Each run must give full marks. Before the second run, the cache gets two unfinished entries
 (NAME.tmp.PID, what a grader killed mid-run leaves): one of a process that is gone, which the
 grading must remove, and one of this test's own process, still running, which it must keep.
@@ -55,18 +58,31 @@ def main():
             json.dump(config, f)
         env = dict(os.environ, BUMPLAB_REFERENCE_CACHE=os.path.join(tmp, "cache"))
 
-        def grade(what):
-            out = os.path.join(tmp, "out-" + what.split()[0])
-            r = subprocess.run([os.path.join(args.build, "bin", "bumplab_grader"), "--config", config_path,
-                                "grade", os.path.join(ROOT, "solutions"), "--out", out, "--labs", LAB],
-                               capture_output=True, text=True, env=env, timeout=600)
-            if r.returncode != 0:
-                sys.exit(f"{what}: the grader exited with {r.returncode}:\n{r.stdout}\n{r.stderr}")
+        runs = {}  # what -> the probe runs that grading made (timings.json)
+
+        def start(what):
+            out = os.path.join(tmp, "out-" + what.replace(" ", "-"))
+            return what, out, subprocess.Popen(
+                [os.path.join(args.build, "bin", "bumplab_grader"), "--config", config_path, "grade",
+                 os.path.join(ROOT, "solutions"), "--out", out, "--labs", LAB],
+                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+
+        def finish(started):
+            what, out, p = started
+            stdout, stderr = p.communicate(timeout=600)
+            if p.returncode != 0:
+                sys.exit(f"{what}: the grader exited with {p.returncode}:\n{stdout}\n{stderr}")
             with open(os.path.join(out, "results.json")) as f:
                 res = json.load(f)
             if res["score"] != sum(t["max_score"] for t in res["tests"]):
                 sys.exit(f"{what}: {res['score']} points, not full marks:\n{res['output']}")
+            with open(os.path.join(out, "timings.json")) as f:
+                timings = json.load(f)
+            runs[what] = timings["cases_in_batches"] + timings.get("cases_alone", 0)
             return len(res["tests"]), entries(env["BUMPLAB_REFERENCE_CACHE"])
+
+        def grade(what):
+            return finish(start(what))
 
         with open(os.path.join(ROOT, "grader", "rubrics", lab["folder"] + ".json")) as f:
             by_reference = sum(1 for t in json.load(f)["tests"] if t.get("run_with") == "reference")
@@ -93,7 +109,22 @@ def main():
         new = changed - cold
         if len(new) != tests + by_reference:
             sys.exit(f"changed probe: {len(new)} new entries for {tests} tests: references made by the old probe were used")
-    print(f"reference cache: {tests + by_reference} entries made cold, reused warm, made anew for a changed probe")
+        # 4. Two graders at once, the probe changed again (every entry missing for both): each
+        # entry is made by one of them while the other waits for it (grader/grading.hpp,
+        # Reference::claim), so the two make as many probe runs as one cold grading and one
+        # warm one, not as two cold ones.
+        with open(probe, "ab") as f:
+            f.write(b"\0")
+        pair = [start("side by side 1"), start("side by side 2")]
+        for started in pair:
+            finish(started)
+        made, once = runs["side by side 1"] + runs["side by side 2"], runs["changed probe"] + runs["warm cache"]
+        if made != once:
+            sys.exit(f"two graders side by side on a cold cache made {made} probe runs "
+                     f"({runs['side by side 1']} + {runs['side by side 2']}), not {once} (one cold grading "
+                     f"{runs['changed probe']}, one warm {runs['warm cache']}): the same reference entry made twice")
+    print(f"reference cache: {tests + by_reference} entries made cold, reused warm, made anew for a changed probe; "
+          f"two graders side by side made {made} probe runs, as one cold grading and one warm ({once})")
     return 0
 
 
