@@ -100,7 +100,7 @@ Comparison compare_tangents(const nlohmann::json& spec, const Output& st, const 
     const double zero_len = std::max(1e-6 * scale, 1e-12);
 
     std::size_t within = 0, nonfinite = 0, zero = 0, negated = 0, swapped = 0, not_unit = 0, not_orth = 0,
-                w_flipped = 0, w_bad = 0, w_always_plus = 0, wrong_length = 0, dir_ok = 0;
+                w_flipped = 0, w_bad = 0, w_always_plus = 0, wrong_length = 0;
     double worst_deg = 0, worst_dot = 0, min_len = 1e300, max_len = 0;
     std::vector<char> ok(n, 0), wrong_dir(n, 0);
     std::size_t angles_measured = 0, dots_measured = 0;
@@ -137,7 +137,6 @@ Comparison compare_tangents(const nlohmann::json& spec, const Output& st, const 
             }
         }
         wrong_dir[i] = !d_ok && len >= zero_len;
-        dir_ok += d_ok;
         const bool unit_ok = !unit || std::abs(len - 1.0) <= unit_tol;
         if (unit && len >= zero_len) {
             min_len = std::min(min_len, len), max_len = std::max(max_len, len);
