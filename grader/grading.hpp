@@ -297,9 +297,10 @@ struct Reference {
         return shipped.empty() && !fs::exists(dir_for(lab, t, inputs) / "out" / "manifest.json");
     }
 
-    // The run get() makes when the cache has no entry: in a private folder, renamed into place.
-    ProbeJob job(const LabInfo& lab, const RubricTest& t, const std::map<std::string, std::string>& inputs) const {
-        const fs::path tmp = dir_for(lab, t, inputs).string() + ".tmp." + std::to_string(::getpid());
+    // The run that makes the entry DIR: in a private folder, renamed into place.
+    ProbeJob job_in(const LabInfo& lab, const RubricTest& t, const std::map<std::string, std::string>& inputs,
+                    const fs::path& dir) const {
+        const fs::path tmp = dir.string() + ".tmp." + std::to_string(::getpid());
         return ProbeJob{&lab, t.spec.at("case"), cfg.source_dir + "/solutions/" + lab.folder, {cfg.solution_lib_dir}, inputs, tmp, {}};
     }
 
@@ -312,7 +313,11 @@ struct Reference {
     // batches run, which wait for nothing, so no two gradings wait for each other. The kernel
     // drops the locks of a grader that dies.
     std::mutex claims_mutex{};
-    std::map<std::string, int> claims{};  // entry -> the descriptor of its lock, held by this grading
+    struct Claim {
+        fs::path entry;
+        int fd;  // its lock's descriptor (-1: none could be made)
+    };
+    std::map<std::string, Claim> claims{};  // by the claimed run's folder (job().dir), this grading's
 
     static int lock_entry(const fs::path& dir, bool wait) {
         const int fd = ::open((dir.string() + ".lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
@@ -325,42 +330,44 @@ struct Reference {
         return fd;
     }
 
-    // Called when a wave's batches are made: whether this grading makes the entry in them
-    // (false: another grading is making it, or this one already is).
-    bool claim(const LabInfo& lab, const RubricTest& t, const std::map<std::string, std::string>& inputs) {
+    // Called when a wave's batches are made: the run to put in them when the cache lacks the
+    // entry and no grading makes it yet (none: it is cached, another grading is making it, or
+    // this one already is). The entry is this grading's to make until settle().
+    std::optional<ProbeJob> claim(const LabInfo& lab, const RubricTest& t, const std::map<std::string, std::string>& inputs) {
+        if (!shipped.empty()) return std::nullopt;
         const fs::path dir = dir_for(lab, t, inputs);
+        if (fs::exists(dir / "out" / "manifest.json")) return std::nullopt;
+        ProbeJob run = job_in(lab, t, inputs, dir);
         std::lock_guard<std::mutex> lock(claims_mutex);
-        if (claims.count(dir.string())) return false;
+        if (claims.count(run.dir.string())) return std::nullopt;
         std::error_code ec;
         fs::create_directories(dir.parent_path(), ec);  // where it cannot, no lock (lock_entry)
         const int fd = lock_entry(dir, false);
-        if (fd == -2) return false;
+        if (fd == -2) return std::nullopt;
         if (fs::exists(dir / "out" / "manifest.json")) {  // made meanwhile
             if (fd >= 0) ::close(fd);
-            return false;
+            return std::nullopt;
         }
-        claims[dir.string()] = fd;
-        return true;
+        claims[run.dir.string()] = {dir, fd};
+        return run;
     }
 
     // After the batches: each claimed entry whose run ended well is put in place, and its
     // lock released (a failed run is left to get(), which reports it).
     void settle(const ProbeJob& job, const Prefetched& done) {
-        const std::string tmp = job.dir.string();
-        const fs::path dir = tmp.substr(0, tmp.rfind(".tmp."));
-        int fd = -1;
+        Claim c;
         {
             std::lock_guard<std::mutex> lock(claims_mutex);
-            const auto it = claims.find(dir.string());
+            const auto it = claims.find(job.dir.string());
             if (it == claims.end()) return;
-            fd = it->second;
+            c = it->second;
             claims.erase(it);
         }
-        if (done.count(tmp)) {
+        if (done.count(job.dir.string())) {
             const ProbeRun pr = run_probe(cfg, job, &done);
-            if (pr.ok) put_in_place(pr.dir, dir);
+            if (pr.ok) put_in_place(pr.dir, c.entry);
         }
-        if (fd >= 0) ::close(fd);
+        if (c.fd >= 0) ::close(c.fd);
     }
 
     static void put_in_place(const fs::path& tmp, const fs::path& dir) {
@@ -402,7 +409,7 @@ struct Reference {
         }
         // Computed in a private folder and renamed into place, so graders running side by side
         // (a batch, ctest -j) never see half an entry.
-        pr = run_probe(cfg, job(lab, t, inputs), done);
+        pr = run_probe(cfg, job_in(lab, t, inputs, dir), done);
         const fs::path tmp = pr.dir;
         if (!pr.ok) {
             if (fd >= 0) ::close(fd);

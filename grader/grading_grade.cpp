@@ -399,11 +399,9 @@ grader::Report grade(const Config& cfg, const Options& opt) {
                     const auto ref_inputs = by_reference ? std::map<std::string, std::string>{} : inputs;
                     // A reference run the cache lacks: made here unless another grading is
                     // making it (claim), whose entry grade_test then waits for.
-                    if (ref.needs_run(lab, t, ref_inputs) && ref.claim(lab, t, ref_inputs))
-                        reference_jobs.push_back(ref.job(lab, t, ref_inputs));
+                    if (auto run = ref.claim(lab, t, ref_inputs)) reference_jobs.push_back(std::move(*run));
                     if (const auto theirs = data_is_the_references(t, inputs)) {
-                        if (ref.needs_run(lab, t, *theirs) && ref.claim(lab, t, *theirs))
-                            reference_jobs.push_back(ref.job(lab, t, *theirs));
+                        if (auto run = ref.claim(lab, t, *theirs)) reference_jobs.push_back(std::move(*run));
                         continue;
                     }
                     auto& group = by_reference ? by_reference_jobs : student_jobs;
