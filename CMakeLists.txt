@@ -99,16 +99,7 @@ endif()
 # In the instructors' tree labs/ holds the shipped stubs, whose tests must fail cleanly.
 option(BUMPLAB_EXPECT_STUBS "labs/ holds the shipped stubs (their tests must fail, cleanly)" ${BUMPLAB_HAVE_SOLUTIONS})
 
-# gold links the project's programs and libraries where the toolchain has it (binutils on
-# Debian 12, binutils-gold from 13 on, which ./bumplab installs): about a third of ld.bfd's
-# time for a test program here (docs/performance.md), and the build links about a hundred, in
-# each copy of the tree the tests build. -DBUMPLAB_GOLD=OFF keeps the compiler's default.
-option(BUMPLAB_GOLD "link with gold where the compiler can" ON)
-include(CheckLinkerFlag)
-check_linker_flag(CXX "-fuse-ld=gold" BUMPLAB_GOLD_LINKS)
-if(BUMPLAB_GOLD AND BUMPLAB_GOLD_LINKS)
-  add_link_options(-fuse-ld=gold)
-endif()
+include(cmake/Gold.cmake)  # gold links the build where it can (-DBUMPLAB_GOLD=OFF: the default)
 include(cmake/BuildPaths.cmake)  # the folders the demos and tests find their files in
 add_subdirectory(framework)
 include(cmake/AddLab.cmake)

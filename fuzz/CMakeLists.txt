@@ -18,12 +18,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 include(${SRC}/cmake/BuildPaths.cmake)  # bumplab_build_paths: the tests' folders
-# gold, as in the main build (CMakeLists.txt), where the compiler links with it.
-include(CheckLinkerFlag)
-check_linker_flag(CXX "-fuse-ld=gold" BUMPLAB_GOLD_LINKS)
-if(BUMPLAB_GOLD_LINKS)
-  add_link_options(-fuse-ld=gold)
-endif()
+include(${SRC}/cmake/Gold.cmake)  # as in the main build
 
 find_package(PkgConfig REQUIRED)
 find_package(glm REQUIRED)

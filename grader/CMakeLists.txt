@@ -67,11 +67,9 @@ foreach(lib ${STB_LIBRARIES})
 endforeach()
 list(APPEND core_link "\"$<TARGET_LINKER_FILE:ZLIB::ZLIB>\"")
 list(JOIN core_link ", " core_link_json)
-# The linker of those libraries: gold where it links (binutils' on Debian 12, binutils-gold
-# from 13 on), three times faster than ld.bfd for a lab's library (0.05 against 0.16 s,
-# docs/performance.md); else the compiler's default.
-include(CheckLinkerFlag)
-check_linker_flag(CXX "-fuse-ld=gold" BUMPLAB_GOLD_LINKS)
+# The linker of those libraries: gold where it links (cmake/Gold.cmake), three times faster
+# than ld.bfd for a lab's library (0.05 against 0.16 s, docs/performance.md); else the
+# compiler's default.
 set(student_link_flags "")
 if(BUMPLAB_GOLD_LINKS)
   set(student_link_flags "\"-fuse-ld=gold\"")
