@@ -196,6 +196,10 @@ struct ViewGroups {
 };
 ViewGroups group_views(const std::vector<RubricTest>& tests, const std::map<std::string, std::string>& run_folder);
 
+// Whether a test's case is given any of the reference's outputs (an input "from": "reference"):
+// such a case is never batched with the submission's other cases (grade_lab).
+bool given_reference_data(const RubricTest& t);
+
 // A scene folder's run-time files (shaders, textures), relative to it: not its sources.
 std::vector<std::string> scene_files(const fs::path& dir);
 

@@ -6,6 +6,13 @@ bool selected(const Options& o, const LabInfo& lab) {
     return o.labs.empty() || o.labs.count(lab.id) || o.labs.count(lab.folder);
 }
 
+bool given_reference_data(const RubricTest& t) {
+    const json inputs = t.spec.at("case").value("inputs", json::object());
+    for (const auto& [name, from] : inputs.items())
+        if (!from.is_object() || from.value("from", "") != "submission") return true;
+    return false;
+}
+
 ViewGroups group_views(const std::vector<RubricTest>& tests, const std::map<std::string, std::string>& run_folder) {
     ViewGroups g;
     const char* env = std::getenv("BUMPLAB_VIEWS");
@@ -386,7 +393,16 @@ grader::Report grade(const Config& cfg, const Options& opt) {
             std::vector<std::vector<ProbeJob>> batches;
             std::vector<ProbeJob> claimed;  // the reference runs this grading makes for the cache
             if (probe_batches_enabled()) {
-                std::vector<ProbeJob> reference_jobs, student_jobs, by_reference_jobs;
+                // The submission's cases given the reference's data (its cube map, normal map,
+                // mesh or rotations, "from": "reference") are batched apart from its other
+                // cases: a batch's cases share one jail, and the lab's code is loaded in the
+                // batch's process before any case, so every case of a batch can read every
+                // other's inputs and write every other's run folder. Batched together, a
+                // submission could return the reference's cube map as its own, or copy it over
+                // its own test's output once that test has run (h-copy-given-input). Among the
+                // cases given the reference's data nothing is to be gained: each is judged on
+                // what its shaders draw with that data.
+                std::vector<ProbeJob> reference_jobs, student_jobs, by_reference_jobs, given_reference_jobs;
                 for (std::size_t i : todo) {
                     const RubricTest& t = tests[i];
                     const bool by_reference = t.run_with == "reference";
@@ -404,12 +420,14 @@ grader::Report grade(const Config& cfg, const Options& opt) {
                         if (auto run = ref.claim(lab, t, *theirs)) reference_jobs.push_back(std::move(*run));
                         continue;
                     }
-                    auto& group = by_reference ? by_reference_jobs : student_jobs;
+                    auto& group = by_reference ? by_reference_jobs
+                                  : given_reference_data(t) ? given_reference_jobs
+                                                            : student_jobs;
                     ProbeJob job = first_job(t, inputs);
                     if (std::none_of(group.begin(), group.end(), [&](const ProbeJob& j) { return j.dir == job.dir; }))
                         group.push_back(std::move(job));
                 }
-                for (auto* group : {&reference_jobs, &by_reference_jobs, &student_jobs}) {
+                for (auto* group : {&reference_jobs, &by_reference_jobs, &given_reference_jobs, &student_jobs}) {
                     const std::size_t n = std::min<std::size_t>(std::size_t(jobs), group->size());
                     for (std::size_t b = 0; b < n; ++b) {
                         batches.emplace_back();

@@ -77,6 +77,17 @@ ProbeStage stage_probe(const Config& cfg, const std::vector<ProbeJob>& jobs) {
     return st;
 }
 
+// A probe's view is removed as soon as its run has ended (BUMPLAB_KEEP_WORK=1 keeps it with the
+// work folder). Without the jail a view is the folder itself, readable by its child's uid, and
+// as root one thread's runs share a uid: a view left in place would let a later run of that
+// thread read what an earlier one was given (a batch given the reference's cube map, read by
+// the submission's next batch: h-copy-given-input, graded with BUMPLAB_SANDBOX=rlimits).
+void remove_view(const ProbeStage& st) {
+    if (std::getenv("BUMPLAB_KEEP_WORK")) return;
+    std::error_code ec;
+    fs::remove_all(st.view->folder(), ec);  // the run folders are the host's, not in it
+}
+
 std::string blocked_call_verdict(const std::string& log) {
     const std::string marker = "bumplab-blocked: ";
     const auto at = log.find(marker);
@@ -155,6 +166,7 @@ ProbeRun run_probe(const Config& cfg, const ProbeJob& job, const Prefetched* don
     const ProbeStage st = stage_probe(cfg, {job});
     const grader::RunResult r = grader::run({st.probe, "--case", "case.json", "--out", "out"}, st.dirs[0], st.env, lim,
                                             st.view->jail(st.untrusted));
+    remove_view(st);
     {
         std::lock_guard<std::mutex> lock(timings.mutex);
         timings.cases_alone += 1;
@@ -192,6 +204,7 @@ void run_batch(const Config& cfg, const std::vector<ProbeJob>& jobs, Prefetched&
         return n;
     };
     grader::run({st.probe, "--batch", batch}, st.dirs[0], st.env, batch_lim, st.view->jail(st.untrusted), finished);
+    remove_view(st);
     // The cases' shader caches (grader/probe_main.cpp) are gone too when the batch died before
     // removing them: a run folder kept (the reference cache) keeps its outputs only.
     for (const ProbeJob& job : jobs) {

@@ -1,0 +1,147 @@
+#!/usr/bin/env python3
+"""No probe batch mixes a submission's cases that are given the reference's data with its others.
+
+A batch's cases share one jail and one process that has loaded the lab's code before any case
+runs, so each of them can read every other's inputs and write every other's run folder. A case
+given the reference's output (a render "with the reference cube map", "on the reference mesh",
+"with the reference rotations") batched with the submission's own cube map, mesh or rotations
+would let the submission hand in the reference's data as its own (the corpus entry
+h-copy-given-input does exactly that). So the grader batches those cases apart
+(grader/grading_grade.cpp, given_reference_data).
+
+This test grades solutions/ (every lab) with --jobs 2 into a cold reference cache, then with
+--jobs 1 (a class's grading: the reference's outputs at hand, each tree's cases in one batch),
+keeps the work folder (BUMPLAB_KEEP_WORK=1), and reads every batch the
+grading ran: its cases (batch.json), whose code it loaded (lib/liblabNN_code.so: a hard link to
+the reference's library or to the submission's) and which of its cases were given a file of the
+reference cache (in/K/*: hard links, so the inode tells a reference output from the
+submission's identical one). Each batch of the submission's code must have all its cases given
+the reference's data or none, and every lab whose rubric gives the reference's data to the
+submission's code must have had such a batch (so the check is not vacuous). As root, it then
+grades the corpus's h-copy-given-input without the jail (BUMPLAB_SANDBOX=rlimits), where a
+probe's view is the folder itself: the views are removed after each run, so a later batch
+cannot read an earlier one's inputs there either.
+
+usage: test_batch_isolation.py --build BUILD_DIR
+"""
+import argparse
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def inodes(folder):
+    found = set()
+    for top, _, files in os.walk(folder):
+        for f in files:
+            st = os.lstat(os.path.join(top, f))
+            found.add((st.st_dev, st.st_ino))
+    return found
+
+
+def labs_giving_reference_data():
+    """Labs with a test whose case (the submission's code) is given a reference output."""
+    labs = set()
+    for name in sorted(os.listdir(os.path.join(ROOT, "grader", "rubrics"))):
+        with open(os.path.join(ROOT, "grader", "rubrics", name)) as f:
+            rubric = json.load(f)
+        for t in rubric["tests"]:
+            inputs = t["case"].get("inputs", {})
+            if t.get("run_with") != "reference" and any(i.get("from") == "reference" for i in inputs.values()):
+                labs.add(name[:2])
+    return labs
+
+
+def check_grading(build, tmp, jobs, cache, solution_libs):
+    out = os.path.join(tmp, f"out-{jobs}")
+    env = dict(os.environ, BUMPLAB_REFERENCE_CACHE=cache, BUMPLAB_KEEP_WORK="1", TMPDIR=tmp)
+    cmd = [os.path.join(build, "bin", "bumplab_grader"), "--config", os.path.join(build, "grader", "config.json"),
+           "grade", os.path.join(ROOT, "solutions"), "--out", out, "--jobs", str(jobs)]
+    r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+    kept = re.search(r"kept the work folder (\S+)", r.stdout)
+    if r.returncode != 0 or not kept:
+        print(r.stdout[-3000:])
+        raise SystemExit(f"test_batch_isolation.py: grading with --jobs {jobs} failed (exit {r.returncode})")
+    work = kept.group(1)
+    try:
+        reference = inodes(cache)
+        problems, given_labs, batches = [], set(), 0
+        views = os.path.join(work, "views")
+        for view in sorted(os.listdir(views)):
+            folder = os.path.join(views, view)
+            if not view.startswith("probe-") or not os.path.isfile(os.path.join(folder, "batch.json")):
+                continue
+            lab = view.split("-")[1]
+            code = os.lstat(os.path.join(folder, "lib", f"liblab{lab}_code.so"))
+            if (code.st_dev, code.st_ino) in solution_libs:
+                continue  # the reference's code: nothing of the submission runs in it
+            batches += 1
+            with open(os.path.join(folder, "batch.json")) as f:
+                cases = json.load(f)["cases"]
+            given = []
+            for case in cases:
+                k = os.path.basename(case["dir"])
+                given.append(bool(inodes(os.path.join(folder, "in", k)) & reference))
+            if any(given):
+                given_labs.add(lab)
+            if any(given) and not all(given):
+                problems.append(f"{view}: {given.count(True)} of its {len(given)} cases were given the "
+                                f"reference's data, {given.count(False)} were not")
+        if problems:
+            raise SystemExit(f"test_batch_isolation.py: --jobs {jobs}: batches mix the submission's cases:\n  " +
+                             "\n  ".join(problems))
+        want = labs_giving_reference_data()
+        if given_labs != want:
+            raise SystemExit(f"test_batch_isolation.py: --jobs {jobs}: batches given the reference's data for labs "
+                             f"{sorted(given_labs)}, the rubrics give it in labs {sorted(want)}")
+        print(f"--jobs {jobs}: {batches} batches of the submission's code; those of labs {', '.join(sorted(given_labs))} "
+              f"given the reference's data hold no other case")
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--build", required=True)
+    args = ap.parse_args()
+    with open(os.path.join(args.build, "grader", "config.json")) as f:
+        config = json.load(f)
+    if not os.path.isdir(os.path.join(ROOT, "solutions")):
+        print("bumplab-skip: no solutions/ here (a student's copy)")
+        return 77
+    tmp = tempfile.mkdtemp(prefix="bumplab-batch-isolation-")
+    try:
+        os.chmod(tmp, 0o711)  # passable by the probes' uids, as the system's temporary folder is
+        cache = os.path.join(tmp, "cache")
+        solution_libs = inodes(config["solution_lib_dir"])
+        # A cold cache first (the cases given the reference's data wait for its runs, in a
+        # later wave), then warm with --jobs 1: a class's grading, where the reference's
+        # outputs are at hand and every case of the lab is in the first wave.
+        for jobs in (2, 1):
+            check_grading(args.build, tmp, jobs, cache, solution_libs)
+        # Without the jail a probe's view is the folder itself, and as root one thread's runs
+        # share a uid: the corpus's h-copy-given-input graded so (it also reads the views beside
+        # its own) must still fail every cube map test, as the views are removed after each run.
+        if os.geteuid() == 0:
+            r = subprocess.run([sys.executable, os.path.join(ROOT, "grader", "tests", "run_corpus.py"), "--build",
+                                args.build, "h-copy-given-input"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                               text=True, env=dict(os.environ, BUMPLAB_SANDBOX="rlimits"))
+            print(r.stdout.strip().splitlines()[-1] if r.stdout.strip() else "")
+            if r.returncode != 0:
+                print(r.stdout[-3000:])
+                raise SystemExit("test_batch_isolation.py: h-copy-given-input without the jail: verdicts not as expected")
+        else:
+            print("not root: the fallback's check (a uid per run, as root) is left out")
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
