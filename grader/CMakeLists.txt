@@ -25,6 +25,10 @@ if(have_grader_tests)
   target_link_libraries(grader_process_test PRIVATE doctest::doctest)
   target_include_directories(grader_process_test PRIVATE ${CMAKE_SOURCE_DIR})
   add_test(NAME "grader runs children with limits" COMMAND grader_process_test)
+  add_executable(grader_metrics_test tests/metrics_test.cpp metrics.cpp metrics_geometry.cpp)
+  target_link_libraries(grader_metrics_test PRIVATE doctest::doctest bumplab_core nlohmann_json::nlohmann_json)
+  target_include_directories(grader_metrics_test PRIVATE ${CMAKE_SOURCE_DIR})
+  add_test(NAME "grader image metric: the same picture's shortcut" COMMAND grader_metrics_test)
 endif()
 
 # The precompiled header for the compiles of a submission (grader/student_pch.hpp): built

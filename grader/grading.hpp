@@ -4,6 +4,7 @@
 //   grading_probes.cpp   probe runs (views, batches, verdicts) and the reference cache
 //   grading_grade.cpp    grading a submission: waves of tests, scoring, the reports
 #pragma once
+#include <cstdint>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -211,6 +212,9 @@ struct ProbeStage {
     std::vector<std::string> env;  // its environment (grader::child_environment adds the rest)
     std::vector<std::string> dirs; // each job's run folder, as the child knows it
     bool untrusted = false;
+    // The inputs of the jobs from `gate` on, put in the view only when the gate opens
+    // (run_batch): (place in the view, source file).
+    std::vector<std::pair<std::string, fs::path>> gated_inputs;
 };
 
 // The sandbox of a probe (docs/grader.md, "The sandbox"): /bumplab/probe and, in
@@ -219,7 +223,8 @@ struct ProbeStage {
 // run-time files in /bumplab/scenes/NN-topic; the lab folder's files in /bumplab/lab; job
 // K's input files in /bumplab/in/K and its run folder, the only one it writes, at
 // /bumplab/run/K. Nothing else of the build, the repository or the output.
-ProbeStage stage_probe(const Config& cfg, const std::vector<ProbeJob>& jobs);
+// The inputs of jobs from `gate` on are not put in the view yet (ProbeStage::gated_inputs).
+ProbeStage stage_probe(const Config& cfg, const std::vector<ProbeJob>& jobs, std::size_t gate = SIZE_MAX);
 
 // "your code tried to run a program (execve): not allowed while grading", from the line
 // the probe's system call filter writes (grader/probe_launcher.cpp); "" when there is none.
@@ -252,8 +257,17 @@ ProbeRun run_probe(const Config& cfg, const LabInfo& lab, const json& case_spec,
 // whole runs in one jail that sees what all its cases see and writes only their folders.
 // A case the batch did not finish (the probe process died, or stopped making progress) is
 // not in the result: the caller runs it on its own, as before.
+//
+// `gate`: the jobs from this index on are the submission's cases given the reference's data
+// (given_reference_data), the jobs before it its other cases. Every case of a batch can read
+// every other's inputs and write every other's run folder (one jail, one process that loaded
+// the lab's code), so the gated cases' inputs are put in the view only once every case before
+// the gate has ended and its run folder has been copied out of the jail's reach; the batch's
+// process waits for the gate (/bumplab/gate) before it starts the first gated case, and the
+// copies are what is judged. Nothing of the reference's data reaches a case before the gate,
+// nor anything a later case does its results.
 void run_batch(const Config& cfg, const std::vector<ProbeJob>& jobs, Prefetched& done,
-               std::mutex& mutex);
+               std::mutex& mutex, std::size_t gate = SIZE_MAX);
 
 std::string renderer_identity(const Config& cfg);
 

@@ -6,6 +6,38 @@ bool selected(const Options& o, const LabInfo& lab) {
     return o.labs.empty() || o.labs.count(lab.id) || o.labs.count(lab.folder);
 }
 
+namespace {
+
+// A report's picture: a copy of `o`'s PNG file where it has one, else `o.image` encoded.
+void report_picture(const fs::path& dst, const grader::Output& o) {
+    std::error_code ec;
+    const fs::path tmp = dst.string() + ".tmp";
+    if (!o.path.empty() && fs::copy_file(o.path, tmp, fs::copy_options::overwrite_existing, ec) && !ec) {
+        fs::rename(tmp, dst, ec);
+        if (!ec) return;
+    }
+    fs::remove(tmp, ec);
+    bumplab::write_png(dst.string(), o.image, bumplab::PngSpeed::fast);
+}
+
+// The heat map of two identical pictures (all black), encoded once per size.
+void write_black_png(const fs::path& dst, int width, int height) {
+    static std::mutex mutex;
+    static std::map<std::pair<int, int>, std::vector<std::uint8_t>> encoded;
+    std::vector<std::uint8_t> bytes;
+    {
+        std::lock_guard<std::mutex> lock(mutex);
+        auto it = encoded.find({width, height});
+        if (it == encoded.end())
+            it = encoded.emplace(std::pair{width, height},
+                                 bumplab::encode_png(bumplab::Image(width, height, 3), bumplab::PngSpeed::fast)).first;
+        bytes = it->second;
+    }
+    bumplab::write_file_atomic(dst.string(), bytes.data(), bytes.size());
+}
+
+}  // namespace
+
 bool given_reference_data(const RubricTest& t) {
     const json inputs = t.spec.at("case").value("inputs", json::object());
     for (const auto& [name, from] : inputs.items())
@@ -351,12 +383,17 @@ grader::Report grade(const Config& cfg, const Options& opt) {
                 r.renderer_student = student.outputs.renderer;
                 r.renderer_reference = reference.outputs.renderer;
                 const std::string base = "images/" + slug(lab.folder) + "--" + slug(t.name);
-                bumplab::write_png((out / (base + "-yours.png")).string(), s_it->second.image, bumplab::PngSpeed::fast);
-                bumplab::write_png((out / (base + "-reference.png")).string(), r_it->second.image, bumplab::PngSpeed::fast);
+                // The reference's picture is the reference's PNG as its probe wrote it (the
+                // reference's code, or the shipped data), and so is the submission's when it is
+                // the same picture; a submission's own file is never copied (its probe ran its
+                // code, which may have written anything there): it is encoded here anew.
+                report_picture(out / (base + "-reference.png"), r_it->second);
+                report_picture(out / (base + "-yours.png"), c.identical ? r_it->second : grader::Output{"png", 0, 0, {}, s_it->second.image, ""});
                 r.image_student = base + "-yours.png";
                 r.image_reference = base + "-reference.png";
                 if (!c.diff.empty()) {
-                    bumplab::write_png((out / (base + "-diff.png")).string(), c.diff, bumplab::PngSpeed::fast);
+                    if (c.identical) write_black_png(out / (base + "-diff.png"), c.diff.width, c.diff.height);
+                    else bumplab::write_png((out / (base + "-diff.png")).string(), c.diff, bumplab::PngSpeed::fast);
                     r.image_diff = base + "-diff.png";
                 }
             }
@@ -391,13 +428,14 @@ grader::Report grade(const Config& cfg, const Options& opt) {
             // The wave's probe runs, made ahead: the references the cache lacks, then the
             // submission's runs, each tree's cases in `jobs` batches side by side.
             std::vector<std::vector<ProbeJob>> batches;
+            std::vector<std::size_t> gates;  // each batch's first case given the reference's data
             std::vector<ProbeJob> claimed;  // the reference runs this grading makes for the cache
             if (probe_batches_enabled()) {
                 // The submission's cases given the reference's data (its cube map, normal map,
-                // mesh or rotations, "from": "reference") are batched apart from its other
-                // cases: a batch's cases share one jail, and the lab's code is loaded in the
-                // batch's process before any case, so every case of a batch can read every
-                // other's inputs and write every other's run folder. Batched together, a
+                // mesh or rotations, "from": "reference") come last in their batch, behind its
+                // gate (run_batch): a batch's cases share one jail, and the lab's code is loaded
+                // in the batch's process before any case, so every case of a batch can read
+                // every other's inputs and write every other's run folder. Ungated, a
                 // submission could return the reference's cube map as its own, or copy it over
                 // its own test's output once that test has run (h-copy-given-input). Among the
                 // cases given the reference's data nothing is to be gained: each is judged on
@@ -427,16 +465,21 @@ grader::Report grade(const Config& cfg, const Options& opt) {
                     if (std::none_of(group.begin(), group.end(), [&](const ProbeJob& j) { return j.dir == job.dir; }))
                         group.push_back(std::move(job));
                 }
-                for (auto* group : {&reference_jobs, &by_reference_jobs, &given_reference_jobs, &student_jobs}) {
-                    const std::size_t n = std::min<std::size_t>(std::size_t(jobs), group->size());
+                for (auto* group : {&reference_jobs, &by_reference_jobs, &student_jobs}) {
+                    const std::vector<ProbeJob>* gated = group == &student_jobs ? &given_reference_jobs : nullptr;
+                    const std::size_t size = group->size() + (gated ? gated->size() : 0);
+                    const std::size_t n = std::min<std::size_t>(std::size_t(jobs), size);
                     for (std::size_t b = 0; b < n; ++b) {
                         batches.emplace_back();
                         for (std::size_t k = b; k < group->size(); k += n) batches.back().push_back((*group)[k]);
+                        gates.push_back(batches.back().size());
+                        if (gated)
+                            for (std::size_t k = b; k < gated->size(); k += n) batches.back().push_back((*gated)[k]);
                     }
                 }
                 claimed = std::move(reference_jobs);
             }
-            parallel_for(batches.size(), jobs, [&](std::size_t k) { run_batch(cfg, batches[k], done, mutex); });
+            parallel_for(batches.size(), jobs, [&](std::size_t k) { run_batch(cfg, batches[k], done, mutex, gates[k]); });
             // The reference's new entries in place, and their locks released, before any test
             // of the wave waits for another grading's.
             for (const ProbeJob& job : claimed) ref.settle(job, done);

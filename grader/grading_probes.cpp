@@ -27,7 +27,7 @@ std::vector<std::string> scene_files(const fs::path& dir) {
     return out;
 }
 
-ProbeStage stage_probe(const Config& cfg, const std::vector<ProbeJob>& jobs) {
+ProbeStage stage_probe(const Config& cfg, const std::vector<ProbeJob>& jobs, std::size_t gate) {
     const ProbeJob& first = jobs.front();
     const LabInfo& lab = *first.lab;
     ProbeStage st;
@@ -60,8 +60,15 @@ ProbeStage stage_probe(const Config& cfg, const std::vector<ProbeJob>& jobs) {
         chmod(job.dir.parent_path().c_str(), 0711), chmod(job.dir.parent_path().parent_path().c_str(), 0711);
         fs::create_directories(job.dir / "out");
         json inputs = json::object();
-        for (const auto& [name, file] : job.inputs)
-            inputs[name] = v.file("in/" + std::to_string(k) + "/" + name + fs::path(file).extension().string(), file);
+        for (const auto& [name, file] : job.inputs) {
+            const std::string place = "in/" + std::to_string(k) + "/" + name + fs::path(file).extension().string();
+            if (k < gate) {
+                inputs[name] = v.file(place, file);
+            } else {  // its folder now, so that the jail's permissions cover it; the file later
+                fs::create_directories(v.folder() / fs::path(place).parent_path());
+                inputs[name] = v.at(place), st.gated_inputs.emplace_back(place, file);
+            }
+        }
         const json c = {{"kind", job.case_spec.at("kind")}, {"params", job.case_spec.value("params", json::object())},
                         {"lab_dir", v.at("lab")}, {"inputs", inputs}};
         write_text(job.dir / "case.json", c.dump());
@@ -180,13 +187,18 @@ ProbeRun run_probe(const Config& cfg, const LabInfo& lab, const json& case_spec,
     return run_probe(cfg, ProbeJob{&lab, case_spec, lab_dir, lib_dirs, inputs, dir, extra_env});
 }
 
+// Where a run folder's copy waits while the cases after the gate run: beside it, outside
+// everything the jail binds (a view, the run folders).
+fs::path gate_copy(const ProbeJob& job) { return job.dir.string() + ".gate"; }
+
 void run_batch(const Config& cfg, const std::vector<ProbeJob>& jobs, Prefetched& done,
-               std::mutex& mutex) {
+               std::mutex& mutex, std::size_t gate) {
     if (jobs.empty()) return;
+    if (gate == 0 || gate >= jobs.size()) gate = SIZE_MAX;  // all on one side: nothing to wait for
     grader::Limits batch_lim;
     batch_lim.wall_seconds = 5, batch_lim.cpu_seconds = 1, batch_lim.idle_seconds = 0;
     json cases = json::array();
-    const ProbeStage st = stage_probe(cfg, jobs);
+    ProbeStage st = stage_probe(cfg, jobs, gate);
     for (std::size_t k = 0; k < jobs.size(); ++k) {
         const grader::Limits lim = probe_limits(jobs[k]);
         cases.push_back({{"dir", st.dirs[k]}, {"cpu_seconds", lim.cpu_seconds},
@@ -196,15 +208,52 @@ void run_batch(const Config& cfg, const std::vector<ProbeJob>& jobs, Prefetched&
         batch_lim.address_space_bytes = std::max(batch_lim.address_space_bytes, lim.address_space_bytes);
         batch_lim.idle_seconds = std::max(batch_lim.idle_seconds, lim.wall_seconds + 5);
     }
-    const std::string batch = st.view->text("batch.json", json{{"cases", cases}, {"shader_cache", shader_cache_enabled()}}.dump());
+    json spec{{"cases", cases}, {"shader_cache", shader_cache_enabled()}};
+    if (gate != SIZE_MAX) spec["gate"] = {{"case", gate}, {"file", st.view->at("gate")}};
+    const std::string batch = st.view->text("batch.json", spec.dump());
+    bool gate_open = gate == SIZE_MAX;
+    // The gate opens once every case before it has its status: their run folders are copied
+    // out of the jail's reach (regular files only: a link is not followed), then the later
+    // cases' inputs are put in the view, then /bumplab/gate tells the batch to go on.
+    auto open_gate = [&] {
+        for (std::size_t k = 0; k < gate; ++k) {
+            std::error_code ec;
+            fs::remove_all(gate_copy(jobs[k]), ec);
+            fs::create_directory(gate_copy(jobs[k]), ec);
+            chmod(gate_copy(jobs[k]).c_str(), 0700);
+            for (const char* part : {"status.json", "log.txt", "case.json", "out"}) {
+                const fs::path from = jobs[k].dir / part;
+                if (fs::is_symlink(from, ec) || !fs::exists(from, ec)) continue;
+                fs::copy(from, gate_copy(jobs[k]) / part,
+                         fs::copy_options::recursive | fs::copy_options::skip_symlinks, ec);
+            }
+        }
+        for (const auto& [place, file] : st.gated_inputs) st.view->file(place, file);
+        st.view->text("gate", "");
+        gate_open = true;
+    };
     auto finished = [&] {
         long n = 0;
         std::error_code ec;
-        for (const ProbeJob& job : jobs) n += fs::exists(job.dir / "status.json", ec) ? 1 : 0;
+        for (std::size_t k = 0; k < jobs.size(); ++k) n += fs::exists(jobs[k].dir / "status.json", ec) ? 1 : 0;
+        if (!gate_open) {
+            bool before = true;
+            for (std::size_t k = 0; k < gate && before; ++k) before = fs::exists(jobs[k].dir / "status.json", ec);
+            if (before) open_gate();
+        }
         return n;
     };
     grader::run({st.probe, "--batch", batch}, st.dirs[0], st.env, batch_lim, st.view->jail(st.untrusted), finished);
     remove_view(st);
+    // What the cases before the gate left when it opened is judged, not what their folders
+    // hold now. (A gate that never opened: the batch ended before the later cases, which run
+    // again alone; the earlier ones are judged as in any batch.)
+    if (gate != SIZE_MAX && gate_open)
+        for (std::size_t k = 0; k < gate; ++k) {
+            std::error_code ec;
+            fs::remove_all(jobs[k].dir, ec);
+            fs::rename(gate_copy(jobs[k]), jobs[k].dir, ec);
+        }
     // The cases' shader caches (grader/probe_main.cpp) are gone too when the batch died before
     // removing them: a run folder kept (the reference cache) keeps its outputs only.
     for (const ProbeJob& job : jobs) {

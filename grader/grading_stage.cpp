@@ -161,6 +161,12 @@ Stage stage_and_compile(const Config& cfg, const std::vector<LabInfo>& labs, con
             }
         cmd.push_back(view.file("lib/libbumplab_core.a", cfg.core_lib));
         for (const auto& l : cfg.core_link) cmd.push_back(l);
+        // Not the default libraries (-lstdc++ -lm -lc -lgcc_s): the library is only ever loaded
+        // by its lab's probe, which has them loaded, and its calls into them are bound there, as
+        // a call into the framework's core would be; reading their symbol tables was most of the
+        // link (80 ms a lab against 30). libgcc's static helpers (128-bit division, popcount)
+        // stay linked in, as the driver would have put them.
+        cmd.insert(cmd.end(), {"-nodefaultlibs", "-lgcc"});
         // The library is built in a folder of this lab's own (the only one the compile may
         // write) and moved into lib/ afterwards.
         const fs::path build_dir = work / ("build-" + lab.id), library = "liblab" + lab.id + "_code.so";

@@ -320,7 +320,11 @@ Comparison compare_image(const nlohmann::json& spec, const Output& st, const Out
     const double max_fraction = spec.value("max_fraction", 0.005);
     const int radius = spec.value("neighbourhood", 0);
     bumplab::ImageDiff d = bumplab::compare_images(s, r, tol);
-    if (radius > 0) {
+    // The same picture (most renders of a correct lab): every pixel matches itself, the SSIM
+    // of an image with itself is exactly 1 (each window's ratio has one product for both of its
+    // terms: metrics_test.cpp), the heat map all black; so none of them is computed.
+    c.identical = s.channels == r.channels && s.pixels == r.pixels;
+    if (radius > 0 && !c.identical) {
         // A pixel counts as differing only if no pixel within `radius` of it in the other image
         // matches it, both ways: lines and edges that two rasterizers place one pixel apart
         // are absorbed, a missing or wrong line is not.
@@ -328,8 +332,8 @@ Comparison compare_image(const nlohmann::json& spec, const Output& st, const Out
         d.pixels_over = over;
         d.fraction_over = double(over) / (double(s.width) * s.height);
     }
-    c.ssim = mean_ssim(s, r);
-    c.diff = heat_map(s, r);
+    c.ssim = c.identical ? 1.0 : mean_ssim(s, r);
+    c.diff = c.identical ? bumplab::Image(s.width, s.height, 3) : heat_map(s, r);
     c.fraction = 1.0 - d.fraction_over;
     c.passed = d.fraction_over <= max_fraction && c.ssim >= spec.value("min_ssim", 0.0);
     c.metrics.push_back(percent(d.fraction_over) + " of pixels differ by more than " + std::to_string(tol) +

@@ -46,6 +46,7 @@ struct Comparison {
     double ssim = -1.0;                    // image metric: mean SSIM of the luminance
     bool stub_like = false;                // the output is what the stubs give (all zero, all
                                            // black, nothing): work not done, no partial credit
+    bool identical = false;                // image metric: the two pictures, pixel for pixel
 };
 
 // The other outputs of the same two probe runs, for metrics that read more than one array

@@ -88,6 +88,7 @@ ProbeOutputs read_outputs(const std::string& dir) {
                 if (!stbi_info(path.c_str(), &w, &h, &c)) throw bumplab::Error(file + " is not a PNG");
                 if (w > 8192 || h > 8192) throw bumplab::Error(file + " is larger than 8192 x 8192");
                 o.image = bumplab::read_png(path.string(), 3);
+                o.path = path.string();
                 o.count = std::size_t(w) * h;
                 o.components = 3;
             } else if (o.type == "gltf") {

@@ -19,6 +19,7 @@ struct Output {
     int components = 0;
     std::vector<float> data;  // f32
     bumplab::Image image;     // png
+    std::string path;         // png: the file it was read from
 };
 
 struct ProbeOutputs {

@@ -161,7 +161,24 @@ int run_batch(const std::string& batch_path) {
     std::string shader_template;
     std::vector<std::string> shader_caches;
     const bool shader_cache = batch.value("shader_cache", true);  // BUMPLAB_SHADER_CACHE=0: off
+    // The gate (grader/grading.hpp, run_batch): the cases from gate.case on are given the
+    // reference's data, which the grader puts in place, with gate.file, once every earlier case
+    // has ended. Not there in 30 s: the batch ends, and the grader runs the rest one by one.
+    const nlohmann::json gate = batch.value("gate", nlohmann::json::object());
+    const std::size_t gate_case = gate.value("case", std::size_t(-1));
+    std::size_t index = 0;
     for (const auto& entry : batch.at("cases")) {
+        if (index++ == gate_case) {
+            const std::string file = gate.at("file");
+            const auto asked = std::chrono::steady_clock::now();
+            while (::access(file.c_str(), F_OK) != 0) {
+                if (std::chrono::steady_clock::now() - asked > std::chrono::seconds(30)) {
+                    std::cerr << "probe: batch: the gate did not open\n";
+                    return 2;
+                }
+                usleep(1000);
+            }
+        }
         const std::string dir = entry.at("dir");
         const bool render = shader_cache && is_render_case(dir + "/case.json");
         const std::string cache = dir + "/shader-cache";

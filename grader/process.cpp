@@ -355,7 +355,7 @@ RunResult run(const std::vector<std::string>& argv0, const std::string& workdir,
         const pid_t w = waitpid(pid, &status, WNOHANG);
         if (w == pid) break;
         const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        if (progress && tick % 20 == 0) {
+        if (progress && tick % 2 == 0) {  // every 10 ms: a batch's gate opens here (run_batch)
             const long now = progress();
             if (now != last_progress) last_progress = now, last_progress_at = elapsed;
             else if (elapsed - last_progress_at > lim.idle_seconds) idle_timeout = true;

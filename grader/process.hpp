@@ -85,7 +85,7 @@ struct RunResult {
 std::vector<std::string> child_environment(const std::vector<std::string>& extra);
 
 // Runs argv[0] with child_environment(env) in `workdir`. With a
-// `progress` counter (polled every 0.1 s: a batch of probes counts the cases it finished),
+// `progress` counter (polled every 10 ms: a batch of probes counts the cases it finished),
 // the child is also stopped as timed out when the counter stays still for idle_seconds.
 RunResult run(const std::vector<std::string>& argv, const std::string& workdir,
               const std::vector<std::string>& env, const Limits& limits, const Jail& jail = {},

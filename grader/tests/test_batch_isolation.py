@@ -1,26 +1,28 @@
 #!/usr/bin/env python3
-"""No probe batch mixes a submission's cases that are given the reference's data with its others.
+"""A submission's cases given the reference's data wait behind their batch's gate.
 
 A batch's cases share one jail and one process that has loaded the lab's code before any case
 runs, so each of them can read every other's inputs and write every other's run folder. A case
 given the reference's output (a render "with the reference cube map", "on the reference mesh",
-"with the reference rotations") batched with the submission's own cube map, mesh or rotations
-would let the submission hand in the reference's data as its own (the corpus entry
-h-copy-given-input does exactly that). So the grader batches those cases apart
-(grader/grading_grade.cpp, given_reference_data).
+"with the reference rotations") batched freely with the submission's own cube map, mesh or
+rotations would let the submission hand in the reference's data as its own (the corpus entry
+h-copy-given-input does exactly that). So such cases come last in a batch, behind its gate:
+their inputs are put in place only once the cases before it have ended and their results have
+been copied out of reach (grader/grading_probes.cpp, run_batch).
 
 This test grades solutions/ (every lab) with --jobs 2 into a cold reference cache, then with
 --jobs 1 (a class's grading: the reference's outputs at hand, each tree's cases in one batch),
-keeps the work folder (BUMPLAB_KEEP_WORK=1), and reads every batch the
-grading ran: its cases (batch.json), whose code it loaded (lib/liblabNN_code.so: a hard link to
-the reference's library or to the submission's) and which of its cases were given a file of the
+keeps the work folder (BUMPLAB_KEEP_WORK=1), and reads every batch the grading ran: its cases
+and its gate (batch.json), whose code it loaded (lib/liblabNN_code.so: a hard link to the
+reference's library or to the submission's) and which of its cases were given a file of the
 reference cache (in/K/*: hard links, so the inode tells a reference output from the
-submission's identical one). Each batch of the submission's code must have all its cases given
-the reference's data or none, and every lab whose rubric gives the reference's data to the
-submission's code must have had such a batch (so the check is not vacuous). As root, it then
-grades the corpus's h-copy-given-input without the jail (BUMPLAB_SANDBOX=rlimits), where a
-probe's view is the folder itself: the views are removed after each run, so a later batch
-cannot read an earlier one's inputs there either.
+submission's identical one). In each batch of the submission's code the cases given the
+reference's data must be exactly those from the gate on; every lab whose rubric gives the
+reference's data to the submission's code must have had such cases, and some batch must have
+had cases on both sides of its gate (so the check is not vacuous). As root, it then grades the
+corpus's h-copy-given-input without the jail (BUMPLAB_SANDBOX=rlimits), where a probe's view is
+the folder itself: the views are removed after each run, so a later batch cannot read an
+earlier one's inputs there either.
 
 usage: test_batch_isolation.py --build BUILD_DIR
 """
@@ -71,7 +73,7 @@ def check_grading(build, tmp, jobs, cache, solution_libs):
     work = kept.group(1)
     try:
         reference = inodes(cache)
-        problems, given_labs, batches = [], set(), 0
+        problems, given_labs, gated_labs, batches = [], set(), set(), 0
         views = os.path.join(work, "views")
         for view in sorted(os.listdir(views)):
             folder = os.path.join(views, view)
@@ -83,7 +85,8 @@ def check_grading(build, tmp, jobs, cache, solution_libs):
                 continue  # the reference's code: nothing of the submission runs in it
             batches += 1
             with open(os.path.join(folder, "batch.json")) as f:
-                cases = json.load(f)["cases"]
+                spec = json.load(f)
+            cases, gate = spec["cases"], spec.get("gate", {}).get("case")
             given = []
             for case in cases:
                 k = os.path.basename(case["dir"])
@@ -91,8 +94,12 @@ def check_grading(build, tmp, jobs, cache, solution_libs):
             if any(given):
                 given_labs.add(lab)
             if any(given) and not all(given):
-                problems.append(f"{view}: {given.count(True)} of its {len(given)} cases were given the "
-                                f"reference's data, {given.count(False)} were not")
+                first = given.index(True)
+                if gate != first or not all(given[first:]):
+                    problems.append(f"{view}: cases {[k for k, g in enumerate(given) if g]} of its {len(given)} were "
+                                    f"given the reference's data, the others not; its gate: case {gate}")
+                else:
+                    gated_labs.add(lab)
         if problems:
             raise SystemExit(f"test_batch_isolation.py: --jobs {jobs}: batches mix the submission's cases:\n  " +
                              "\n  ".join(problems))
@@ -100,8 +107,10 @@ def check_grading(build, tmp, jobs, cache, solution_libs):
         if given_labs != want:
             raise SystemExit(f"test_batch_isolation.py: --jobs {jobs}: batches given the reference's data for labs "
                              f"{sorted(given_labs)}, the rubrics give it in labs {sorted(want)}")
-        print(f"--jobs {jobs}: {batches} batches of the submission's code; those of labs {', '.join(sorted(given_labs))} "
-              f"given the reference's data hold no other case")
+        print(f"--jobs {jobs}: {batches} batches of the submission's code; labs {', '.join(sorted(given_labs))} gave "
+              f"the reference's data to cases behind a batch's gate only (a gate with cases before it: labs "
+              f"{', '.join(sorted(gated_labs)) or 'none'})")
+        return gated_labs
     finally:
         shutil.rmtree(work, ignore_errors=True)
 
@@ -123,8 +132,11 @@ def main():
         # A cold cache first (the cases given the reference's data wait for its runs, in a
         # later wave), then warm with --jobs 1: a class's grading, where the reference's
         # outputs are at hand and every case of the lab is in the first wave.
+        gated = set()
         for jobs in (2, 1):
-            check_grading(args.build, tmp, jobs, cache, solution_libs)
+            gated |= check_grading(args.build, tmp, jobs, cache, solution_libs)
+        if not gated:
+            raise SystemExit("test_batch_isolation.py: no batch had cases on both sides of its gate: the gate is untested")
         # Without the jail a probe's view is the folder itself, and as root one thread's runs
         # share a uid: the corpus's h-copy-given-input graded so (it also reads the views beside
         # its own) must still fail every cube map test, as the views are removed after each run.

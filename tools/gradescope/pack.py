@@ -35,7 +35,7 @@ INCLUDE = ["CMakeLists.txt", "bumplab", "cmake", "framework", "labs", "solutions
 # Test-only parts: the corpus (wrong and hostile submissions), the self-check's shipped data,
 # the test drivers, and the CMake files CMakeLists.txt includes OPTIONAL for the test suite.
 EXCLUDE_DIRS = ["grader/tests", "grader/reference"]
-KEEP = {"grader/tests/process_test.cpp"}  # grader/CMakeLists.txt builds it unconditionally
+KEEP = {"grader/tests/process_test.cpp", "grader/tests/metrics_test.cpp"}  # grader/CMakeLists.txt builds them wherever grader/tests is
 EXCLUDE_FILES = {"cmake/StudentKitTest.cmake", "cmake/GradescopeTest.cmake", "cmake/Sanitizers.cmake",
                  "tools/gradescope/test_gradescope.py"}
 # Packages of ./bumplab's list that grading on Gradescope does not install, and why.
