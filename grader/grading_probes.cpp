@@ -211,7 +211,7 @@ void run_batch(const Config& cfg, const std::vector<ProbeJob>& jobs, Prefetched&
     json spec{{"cases", cases}, {"shader_cache", shader_cache_enabled()}};
     if (gate != SIZE_MAX) spec["gate"] = {{"case", gate}, {"file", st.view->at("gate")}};
     const std::string batch = st.view->text("batch.json", spec.dump());
-    bool gate_open = gate == SIZE_MAX;
+    bool gate_open = gate == SIZE_MAX, gate_failed = false;
     // The gate opens once every case before it has its status: their run folders are copied
     // out of the jail's reach (regular files only: a link is not followed), then the later
     // cases' inputs are put in the view, then /bumplab/gate tells the batch to go on.
@@ -228,15 +228,23 @@ void run_batch(const Config& cfg, const std::vector<ProbeJob>& jobs, Prefetched&
                          fs::copy_options::recursive | fs::copy_options::skip_symlinks, ec);
             }
         }
-        for (const auto& [place, file] : st.gated_inputs) st.view->file(place, file);
-        st.view->text("gate", "");
-        gate_open = true;
+        try {
+            for (const auto& [place, file] : st.gated_inputs) st.view->file(place, file);
+            st.view->text("gate", "");
+            gate_open = true;
+        } catch (const std::exception&) {
+            // An input that cannot be given (a full disk): none is, the gate stays shut, the
+            // batch stops for want of progress, and the later cases run alone.
+            std::error_code ec;
+            for (const auto& [place, file] : st.gated_inputs) fs::remove(st.view->folder() / place, ec);
+            gate_failed = true;
+        }
     };
     auto finished = [&] {
         long n = 0;
         std::error_code ec;
         for (std::size_t k = 0; k < jobs.size(); ++k) n += fs::exists(jobs[k].dir / "status.json", ec) ? 1 : 0;
-        if (!gate_open) {
+        if (!gate_open && !gate_failed) {
             bool before = true;
             for (std::size_t k = 0; k < gate && before; ++k) before = fs::exists(jobs[k].dir / "status.json", ec);
             if (before) open_gate();
