@@ -87,10 +87,9 @@ def check_grading(build, tmp, jobs, cache, solution_libs):
             with open(os.path.join(folder, "batch.json")) as f:
                 spec = json.load(f)
             cases, gate = spec["cases"], spec.get("gate", {}).get("case")
-            given = []
-            for case in cases:
-                k = os.path.basename(case["dir"])
-                given.append(bool(inodes(os.path.join(folder, "in", k)) & reference))
+            # Case K's inputs are in/K (grader::stage_probe); its "dir" is /bumplab/run/K in the
+            # jail and the run folder itself without it.
+            given = [bool(inodes(os.path.join(folder, "in", str(k))) & reference) for k in range(len(cases))]
             if any(given):
                 given_labs.add(lab)
             if any(given) and not all(given):
