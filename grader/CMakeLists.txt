@@ -127,11 +127,11 @@ add_test(NAME "grader views: the same verdicts and pictures as cases made alone"
           solutions h-view-infinite-loop)
 set_tests_properties("grader views: the same verdicts and pictures as cases made alone" PROPERTIES COST 50)
 
-# No batch of probe cases mixes the submission's cases given the reference's data with its
-# others (tests/test_batch_isolation.py; the corpus's h-copy-given-input is the attack).
-add_test(NAME "grader batches: cases given the reference's data are batched apart"
+# In every batch of probe cases, the submission's cases given the reference's data wait behind
+# its gate (tests/test_batch_isolation.py; the corpus's h-copy-given-input is the attack).
+add_test(NAME "grader batches: cases given the reference's data wait behind a gate"
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_batch_isolation.py --build ${CMAKE_BINARY_DIR})
-set_tests_properties("grader batches: cases given the reference's data are batched apart" PROPERTIES SKIP_RETURN_CODE 77)
+set_tests_properties("grader batches: cases given the reference's data wait behind a gate" PROPERTIES SKIP_RETURN_CODE 77 COST 45)
 
 add_test(NAME "grader reference cache: reused, and remade for a changed probe"
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_reference_cache.py --build ${CMAKE_BINARY_DIR})

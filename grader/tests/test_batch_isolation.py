@@ -10,9 +10,9 @@ h-copy-given-input does exactly that). So such cases come last in a batch, behin
 their inputs are put in place only once the cases before it have ended and their results have
 been copied out of reach (grader/grading_probes.cpp, run_batch).
 
-This test grades solutions/ (every lab) with --jobs 2 into a cold reference cache, then with
---jobs 1 (a class's grading: the reference's outputs at hand, each tree's cases in one batch),
-keeps the work folder (BUMPLAB_KEEP_WORK=1), and reads every batch the grading ran: its cases
+This test grades solutions/ (every lab) with --jobs 2 (into the build's reference cache, which
+this warms where it is cold), then with --jobs 1 (a class's grading: the reference's outputs at
+hand, each tree's cases in one batch), keeps the work folder (BUMPLAB_KEEP_WORK=1), and reads every batch the grading ran: its cases
 and its gate (batch.json), whose code it loaded (lib/liblabNN_code.so: a hard link to the
 reference's library or to the submission's) and which of its cases were given a file of the
 reference cache (in/K/*: hard links, so the inode tells a reference output from the
@@ -62,7 +62,7 @@ def labs_giving_reference_data():
 
 def check_grading(build, tmp, jobs, cache, solution_libs):
     out = os.path.join(tmp, f"out-{jobs}")
-    env = dict(os.environ, BUMPLAB_REFERENCE_CACHE=cache, BUMPLAB_KEEP_WORK="1", TMPDIR=tmp)
+    env = dict(os.environ, BUMPLAB_KEEP_WORK="1")
     cmd = [os.path.join(build, "bin", "bumplab_grader"), "--config", os.path.join(build, "grader", "config.json"),
            "grade", os.path.join(ROOT, "solutions"), "--out", out, "--jobs", str(jobs)]
     r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
@@ -125,12 +125,13 @@ def main():
         return 77
     tmp = tempfile.mkdtemp(prefix="bumplab-batch-isolation-")
     try:
-        os.chmod(tmp, 0o711)  # passable by the probes' uids, as the system's temporary folder is
-        cache = os.path.join(tmp, "cache")
+        # The build's own reference cache (the grader's default): the inputs' hard links point
+        # into it. The first grading warms it where it is cold (the cases given the reference's
+        # data then wait for its runs, in a later wave: checked too); the second, with --jobs 1,
+        # is a class's grading, the reference's outputs at hand and every case of a lab in the
+        # first wave, behind or before its batch's gate.
+        cache = os.path.join(args.build, "grader", "reference-cache")
         solution_libs = inodes(config["solution_lib_dir"])
-        # A cold cache first (the cases given the reference's data wait for its runs, in a
-        # later wave), then warm with --jobs 1: a class's grading, where the reference's
-        # outputs are at hand and every case of the lab is in the first wave.
         gated = set()
         for jobs in (2, 1):
             gated |= check_grading(args.build, tmp, jobs, cache, solution_libs)
