@@ -89,7 +89,7 @@ ProbeStage stage_probe(const Config& cfg, const std::vector<ProbeJob>& jobs, std
 // as root one thread's runs share a uid: a view left in place would let a later run of that
 // thread read what an earlier one was given (a batch given the reference's cube map, read by
 // the submission's next batch: h-copy-given-input, graded with BUMPLAB_SANDBOX=rlimits).
-void remove_view(const ProbeStage& st) {
+static void remove_view(const ProbeStage& st) {
     if (std::getenv("BUMPLAB_KEEP_WORK")) return;
     std::error_code ec;
     fs::remove_all(st.view->folder(), ec);  // the run folders are the host's, not in it
@@ -189,7 +189,7 @@ ProbeRun run_probe(const Config& cfg, const LabInfo& lab, const json& case_spec,
 
 // Where a run folder's copy waits while the cases after the gate run: beside it, outside
 // everything the jail binds (a view, the run folders).
-fs::path gate_copy(const ProbeJob& job) { return job.dir.string() + ".gate"; }
+static fs::path gate_copy(const ProbeJob& job) { return job.dir.string() + ".gate"; }
 
 void run_batch(const Config& cfg, const std::vector<ProbeJob>& jobs, Prefetched& done,
                std::mutex& mutex, std::size_t gate) {
