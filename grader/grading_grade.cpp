@@ -8,16 +8,16 @@ bool selected(const Options& o, const LabInfo& lab) {
 
 namespace {
 
-// A report's picture: a copy of `o`'s PNG file where it has one, else `o.image` encoded.
-void report_picture(const fs::path& dst, const grader::Output& o) {
+// A report's picture: a copy of the PNG file `png` where there is one, else `image` encoded.
+void report_picture(const fs::path& dst, const std::string& png, const bumplab::Image& image) {
     std::error_code ec;
     const fs::path tmp = dst.string() + ".tmp";
-    if (!o.path.empty() && fs::copy_file(o.path, tmp, fs::copy_options::overwrite_existing, ec) && !ec) {
+    if (!png.empty() && fs::copy_file(png, tmp, fs::copy_options::overwrite_existing, ec) && !ec) {
         fs::rename(tmp, dst, ec);
         if (!ec) return;
     }
     fs::remove(tmp, ec);
-    bumplab::write_png(dst.string(), o.image, bumplab::PngSpeed::fast);
+    bumplab::write_png(dst.string(), image, bumplab::PngSpeed::fast);
 }
 
 // The heat map of two identical pictures (all black), encoded once per size.
@@ -387,8 +387,8 @@ grader::Report grade(const Config& cfg, const Options& opt) {
                 // reference's code, or the shipped data), and so is the submission's when it is
                 // the same picture; a submission's own file is never copied (its probe ran its
                 // code, which may have written anything there): it is encoded here anew.
-                report_picture(out / (base + "-reference.png"), r_it->second);
-                report_picture(out / (base + "-yours.png"), c.identical ? r_it->second : grader::Output{"png", 0, 0, {}, s_it->second.image, ""});
+                report_picture(out / (base + "-reference.png"), r_it->second.path, r_it->second.image);
+                report_picture(out / (base + "-yours.png"), c.identical ? r_it->second.path : "", s_it->second.image);
                 r.image_student = base + "-yours.png";
                 r.image_reference = base + "-reference.png";
                 if (!c.diff.empty()) {

@@ -66,7 +66,8 @@ ProbeStage stage_probe(const Config& cfg, const std::vector<ProbeJob>& jobs, std
                 inputs[name] = v.file(place, file);
             } else {  // its folder now, so that the jail's permissions cover it; the file later
                 fs::create_directories(v.folder() / fs::path(place).parent_path());
-                inputs[name] = v.at(place), st.gated_inputs.emplace_back(place, file);
+                inputs[name] = v.at(place);
+                st.gated_inputs.emplace_back(place, file);
             }
         }
         const json c = {{"kind", job.case_spec.at("kind")}, {"params", job.case_spec.value("params", json::object())},
@@ -214,18 +215,27 @@ void run_batch(const Config& cfg, const std::vector<ProbeJob>& jobs, Prefetched&
     bool gate_open = gate == SIZE_MAX, gate_failed = false;
     // The gate opens once every case before it has its status: their run folders are copied
     // out of the jail's reach (regular files only: a link is not followed), then the later
-    // cases' inputs are put in the view, then /bumplab/gate tells the batch to go on.
+    // cases' inputs are put in the view, then /bumplab/gate tells the batch to go on. A copy or
+    // an input that cannot be made (a full disk) keeps the gate shut: no input is given, the
+    // earlier cases are judged as in any batch, the batch stops for want of progress, and the
+    // later cases run alone.
     auto open_gate = [&] {
         for (std::size_t k = 0; k < gate; ++k) {
             std::error_code ec;
             fs::remove_all(gate_copy(jobs[k]), ec);
-            fs::create_directory(gate_copy(jobs[k]), ec);
-            chmod(gate_copy(jobs[k]).c_str(), 0700);
+            if (!fs::create_directory(gate_copy(jobs[k]), ec) || chmod(gate_copy(jobs[k]).c_str(), 0700) != 0) {
+                gate_failed = true;
+                return;
+            }
             for (const char* part : {"status.json", "log.txt", "case.json", "out"}) {
                 const fs::path from = jobs[k].dir / part;
                 if (fs::is_symlink(from, ec) || !fs::exists(from, ec)) continue;
                 fs::copy(from, gate_copy(jobs[k]) / part,
                          fs::copy_options::recursive | fs::copy_options::skip_symlinks, ec);
+                if (ec) {
+                    gate_failed = true;
+                    return;
+                }
             }
         }
         try {
@@ -233,8 +243,6 @@ void run_batch(const Config& cfg, const std::vector<ProbeJob>& jobs, Prefetched&
             st.view->text("gate", "");
             gate_open = true;
         } catch (const std::exception&) {
-            // An input that cannot be given (a full disk): none is, the gate stays shut, the
-            // batch stops for want of progress, and the later cases run alone.
             std::error_code ec;
             for (const auto& [place, file] : st.gated_inputs) fs::remove(st.view->folder() / place, ec);
             gate_failed = true;
@@ -243,12 +251,13 @@ void run_batch(const Config& cfg, const std::vector<ProbeJob>& jobs, Prefetched&
     auto finished = [&] {
         long n = 0;
         std::error_code ec;
-        for (std::size_t k = 0; k < jobs.size(); ++k) n += fs::exists(jobs[k].dir / "status.json", ec) ? 1 : 0;
-        if (!gate_open && !gate_failed) {
-            bool before = true;
-            for (std::size_t k = 0; k < gate && before; ++k) before = fs::exists(jobs[k].dir / "status.json", ec);
-            if (before) open_gate();
+        std::size_t before = 0;  // of the cases before the gate
+        for (std::size_t k = 0; k < jobs.size(); ++k) {
+            const bool ended = fs::exists(jobs[k].dir / "status.json", ec);
+            n += ended;
+            before += ended && k < gate;
         }
+        if (!gate_open && !gate_failed && before == gate) open_gate();
         return n;
     };
     grader::run({st.probe, "--batch", batch}, st.dirs[0], st.env, batch_lim, st.view->jail(st.untrusted), finished);
@@ -256,9 +265,13 @@ void run_batch(const Config& cfg, const std::vector<ProbeJob>& jobs, Prefetched&
     // What the cases before the gate left when it opened is judged, not what their folders
     // hold now. (A gate that never opened: the batch ended before the later cases, which run
     // again alone; the earlier ones are judged as in any batch.)
-    if (gate != SIZE_MAX && gate_open)
+    if (gate != SIZE_MAX)
         for (std::size_t k = 0; k < gate; ++k) {
             std::error_code ec;
+            if (!gate_open) {
+                fs::remove_all(gate_copy(jobs[k]), ec);  // a gate that failed: its copies, if any
+                continue;
+            }
             fs::remove_all(jobs[k].dir, ec);
             fs::rename(gate_copy(jobs[k]), jobs[k].dir, ec);
         }
