@@ -1,3 +1,4 @@
+#include <climits>
 #include "framework/image.hpp"
 
 #include <stb_image.h>
@@ -85,16 +86,24 @@ static std::string check_png_structure(std::vector<stbi_uc>& b) {
 Image read_png(const std::string& path, int want_channels) {
     if (want_channels != 0 && want_channels != 1 && want_channels != 3 && want_channels != 4)
         throw Error("read_png: want_channels must be 0, 1, 3 or 4, not " + std::to_string(want_channels));
-    std::vector<stbi_uc> bytes = read_png_bytes(path);
-    const std::string bad = check_png_structure(bytes);
-    if (!bad.empty()) throw InputError(path + ": " + bad, "check that the file is a complete PNG image");
+    const std::vector<stbi_uc> bytes = read_png_bytes(path);
+    return decode_png(bytes.data(), bytes.size(), path, want_channels);
+}
+
+Image decode_png(const std::uint8_t* bytes, std::size_t size, const std::string& name, int want_channels) {
+    if (want_channels != 0 && want_channels != 1 && want_channels != 3 && want_channels != 4)
+        throw Error("decode_png: want_channels must be 0, 1, 3 or 4, not " + std::to_string(want_channels));
+    if (size > std::size_t(INT_MAX)) throw InputError(name + ": larger than 2 GiB", "check that the file is a PNG image");
+    std::vector<stbi_uc> copy(bytes, bytes + size);  // check_png_structure drops empty IDATs
+    const std::string bad = check_png_structure(copy);
+    if (!bad.empty()) throw InputError(name + ": " + bad, "check that the file is a complete PNG image");
     int w = 0, h = 0, c = 0;
-    const int want = want_channels == 0 && stbi_info_from_memory(bytes.data(), int(bytes.size()), &w, &h, &c) && c == 2
+    const int want = want_channels == 0 && stbi_info_from_memory(copy.data(), int(copy.size()), &w, &h, &c) && c == 2
                          ? 4  // grey + alpha: keep it simple, widen to RGBA
                          : want_channels;
-    stbi_uc* data = stbi_load_from_memory(bytes.data(), int(bytes.size()), &w, &h, &c, want);
+    stbi_uc* data = stbi_load_from_memory(copy.data(), int(copy.size()), &w, &h, &c, want);
     if (!data)
-        throw InputError(path + ": not a readable PNG (" +
+        throw InputError(name + ": not a readable PNG (" +
                              std::string(stbi_failure_reason() ? stbi_failure_reason() : "unknown") + ")",
                          "check that the file is a complete PNG image");
     Image img;

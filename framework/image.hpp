@@ -39,6 +39,8 @@ private:
 // unless `want_channels` (1, 3 or 4) is given. A missing, unreadable or malformed file, one
 // that is not a regular file, or one over the limits below is an InputError naming the file.
 Image read_png(const std::string& path, int want_channels = 0);
+// The same checks and decoding for a PNG already in memory; `name` names it in messages.
+Image decode_png(const std::uint8_t* bytes, std::size_t size, const std::string& name, int want_channels = 0);
 // What read_png accepts: the file's size, and the size its header declares (checked before
 // decoding, which allocates that much).
 constexpr long long kMaxPngFileBytes = 256ll << 20;

@@ -162,23 +162,43 @@ grader::Report grade(const Config& cfg, const Options& opt) {
         };
         const std::vector<std::string> student_libs = {(work / "lib").string(), cfg.student_lib_dir};
         // Inputs: another test's output from the reference or from this submission (runs of
-        // earlier waves, read under the lock); `missing` says what is not there.
+        // earlier waves, read under the lock); `missing` says what is not there. The
+        // reference's own outputs are given as its files; the submission's never are: each is
+        // written anew from the values the grader read and checked (write_input), into a folder
+        // of the grader's, so that no file the submission's process made (a glTF whose buffer
+        // URI names a solution's source, a PNG swapped after it was read) reaches another run.
         auto gather = [&](const RubricTest& t, std::string& missing) {
             std::map<std::string, std::string> inputs;
             const json wanted_inputs = t.spec.at("case").value("inputs", json::object());
             std::lock_guard<std::mutex> lock(mutex);
             for (const auto& [name, from] : wanted_inputs.items()) {
                 const std::string test = from.at("test"), output = from.at("output");
-                auto& runs = from.at("from") == "reference" ? reference_runs : student_runs;
+                const bool theirs = from.at("from") == "reference";
+                auto& runs = theirs ? reference_runs : student_runs;
                 auto it = runs.find(test);
                 if (it == runs.end() || !it->second.ok || !it->second.outputs.items.count(output)) {
                     missing = "it needs the output '" + output + "' of \"" + test + "\", which is missing";
                     break;
                 }
-                const std::string type = it->second.outputs.items.at(output).type;
+                const grader::Output& o = it->second.outputs.items.at(output);
                 const auto renamed = it->second.renamed.find(output);
                 const std::string file = renamed == it->second.renamed.end() ? output : renamed->second;
-                inputs[name] = (it->second.dir / "out" / (file + "." + type)).string();
+                if (theirs) {
+                    inputs[name] = (it->second.dir / "out" / (file + "." + o.type)).string();
+                    continue;
+                }
+                const fs::path given = work / "given" / lab.folder / slug(test) / (output + "." + o.type);
+                std::error_code ec;
+                if (!fs::exists(given, ec)) {
+                    try {
+                        fs::create_directories(given.parent_path());
+                        grader::write_input(o, given.string());
+                    } catch (const std::exception& e) {
+                        missing = "it needs the output '" + output + "' of \"" + test + "\", which cannot be used: " + e.what();
+                        break;
+                    }
+                }
+                inputs[name] = given.string();
             }
             return inputs;
         };
@@ -205,8 +225,17 @@ grader::Report grade(const Config& cfg, const Options& opt) {
                     theirs[name] = (it->second.dir / "out" / (output + "." + it->second.outputs.items.at(output).type)).string();
                 }
             }
-            for (const auto& [name, file] : inputs)
-                if (!theirs.count(name) || read_file(file) != read_file(theirs.at(name))) return std::nullopt;
+            // The values, not the files' bytes: the submission's are re-encoded (gather).
+            std::lock_guard<std::mutex> lock(mutex);
+            for (const auto& [name, from] : wanted_inputs.items()) {
+                const std::string output = from.at("output");
+                const auto mine = student_runs.find(from.at("test"));
+                const auto ref_run = reference_runs.find(from.at("test"));
+                if (!inputs.count(name) || mine == student_runs.end() || !mine->second.outputs.items.count(output) ||
+                    mine->second.renamed.count(output) ||
+                    !grader::same_values(mine->second.outputs.items.at(output), ref_run->second.outputs.items.at(output)))
+                    return std::nullopt;
+            }
             return theirs;
         };
         auto data_is_the_references = [&](const RubricTest& t, const std::map<std::string, std::string>& inputs)
@@ -235,8 +264,10 @@ grader::Report grade(const Config& cfg, const Options& opt) {
         auto job_in = [&](const RubricTest& t, const json& case_spec, const std::string& folder,
                           const std::map<std::string, std::string>& inputs) {
             const fs::path dir = work / "runs" / lab.folder / folder;
+            // The reference's code on the submission's data runs with the submission's
+            // protections (a uid of its own, the untrusted view): that data is the student's.
             if (t.run_with == "reference")
-                return ProbeJob{&lab, case_spec, cfg.source_dir + "/solutions/" + lab.folder, {cfg.solution_lib_dir}, inputs, dir, {}};
+                return ProbeJob{&lab, case_spec, cfg.source_dir + "/solutions/" + lab.folder, {cfg.solution_lib_dir}, inputs, dir, {}, true};
             return ProbeJob{&lab, case_spec, (work / "labs" / lab.folder).string(), student_libs, inputs, dir, {}, true};
         };
         auto student_job = [&](const RubricTest& t, const std::map<std::string, std::string>& inputs) {
@@ -479,7 +510,16 @@ grader::Report grade(const Config& cfg, const Options& opt) {
                 }
                 claimed = std::move(reference_jobs);
             }
-            parallel_for(batches.size(), jobs, [&](std::size_t k) { run_batch(cfg, batches[k], done, mutex, gates[k]); });
+            // A batch that fails as a whole (whatever its cases left) costs nothing but time: its
+            // cases are not in `done`, and each runs again on its own.
+            parallel_for(batches.size(), jobs, [&](std::size_t k) {
+                try {
+                    run_batch(cfg, batches[k], done, mutex, gates[k]);
+                } catch (const std::exception& e) {
+                    std::cerr << "bumplab_grader: a batch of " << lab.folder << " failed (" << untrusted::line(e.what())
+                              << "); its cases run alone\n";
+                }
+            });
             // The reference's new entries in place, and their locks released, before any test
             // of the wave waits for another grading's.
             for (const ProbeJob& job : claimed) ref.settle(job, done);

@@ -227,15 +227,11 @@ void run_batch(const Config& cfg, const std::vector<ProbeJob>& jobs, Prefetched&
                 gate_failed = true;
                 return;
             }
-            for (const char* part : {"status.json", "log.txt", "case.json", "out"}) {
-                const fs::path from = jobs[k].dir / part;
-                if (fs::is_symlink(from, ec) || !fs::exists(from, ec)) continue;
-                fs::copy(from, gate_copy(jobs[k]) / part,
-                         fs::copy_options::recursive | fs::copy_options::skip_symlinks, ec);
-                if (ec) {
-                    gate_failed = true;
-                    return;
-                }
+            // Through the untrusted reader: links and special files are left out (never
+            // followed, never opened), and a folder past the run's quota is not copied at all.
+            if (!untrusted::copy_tree(jobs[k].dir, "", gate_copy(jobs[k]) / "copy", 4096, 256ull << 20)) {
+                gate_failed = true;
+                return;
             }
         }
         try {
@@ -273,7 +269,8 @@ void run_batch(const Config& cfg, const std::vector<ProbeJob>& jobs, Prefetched&
                 continue;
             }
             fs::remove_all(jobs[k].dir, ec);
-            fs::rename(gate_copy(jobs[k]), jobs[k].dir, ec);
+            fs::rename(gate_copy(jobs[k]) / "copy", jobs[k].dir, ec);
+            fs::remove_all(gate_copy(jobs[k]), ec);
         }
     // The cases' shader caches (grader/probe_main.cpp) are gone too when the batch died before
     // removing them: a run folder kept (the reference cache) keeps its outputs only.
@@ -287,24 +284,63 @@ void run_batch(const Config& cfg, const std::vector<ProbeJob>& jobs, Prefetched&
         timings.cases_in_batches += int(jobs.size());
     }
     for (const ProbeJob& job : jobs) {
-        // status.json and log.txt come from the probe process, which ran the lab's code:
-        // untrusted, and read as such (a file that does not parse is a case not run).
-        // Links are not followed: the grader, outside the jail, would read their target.
-        if (fs::is_symlink(job.dir / "status.json")) continue;
-        std::ifstream in(job.dir / "status.json");
-        if (!in) continue;
-        const json st = json::parse(in, nullptr, false);
-        if (st.is_discarded() || !st.is_object()) continue;
-        const int exit_code = st.value("exit_code", -1), signal = st.value("signal", 0);
-        if (exit_code == 126 || (exit_code < 0 && signal == 0)) continue;  // the child could not set up
+        // status.json and log.txt come from the batch's process, which ran the lab's code:
+        // untrusted, and read as such (untrusted::read: no link followed, no FIFO opened,
+        // sizes capped). A status that is missing, malformed or of the wrong types is a case
+        // not run, which runs again on its own.
+        const std::optional<BatchStatus> st = read_batch_status(job.dir);
+        if (!st) continue;
         const grader::Limits lim = probe_limits(job);
         grader::RunResult r;
-        r.wall_seconds = st.value("wall_seconds", 0.0);
-        const int log = open((job.dir / "log.txt").c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
-        if (log >= 0) r.output = grader::read_head_tail(log, lim.output_keep_bytes), close(log);
-        grader::classify(r, exit_code, signal, st.value("wall_timeout", false), lim);
+        r.wall_seconds = st->wall_seconds;
+        r.output = read_log(job.dir, lim.output_keep_bytes);
+        grader::classify(r, st->exit_code, st->signal, st->wall_timeout, lim);
         std::lock_guard<std::mutex> lock(mutex);
         done[job.dir.string()] = r;
+    }
+}
+
+std::optional<BatchStatus> parse_batch_status(const std::string& text) {
+    const json st = json::parse(text, nullptr, false);
+    if (st.is_discarded() || !st.is_object()) return std::nullopt;
+    BatchStatus s;
+    auto integer = [&](const char* key, int fallback, int lo, int hi) -> std::optional<int> {
+        if (!st.contains(key)) return fallback;
+        const json& v = st.at(key);
+        if (!v.is_number_integer() || v.get<long long>() < lo || v.get<long long>() > hi) return std::nullopt;
+        return int(v.get<long long>());
+    };
+    const auto exit_code = integer("exit_code", -1, -1, 255), signal = integer("signal", 0, 0, 64);
+    if (!exit_code || !signal) return std::nullopt;
+    s.exit_code = *exit_code, s.signal = *signal;
+    if (st.contains("wall_seconds")) {
+        const json& w = st.at("wall_seconds");
+        if (!w.is_number() || !(w.get<double>() >= 0 && w.get<double>() < 1e6)) return std::nullopt;
+        s.wall_seconds = w.get<double>();
+    }
+    if (st.contains("wall_timeout")) {
+        if (!st.at("wall_timeout").is_boolean()) return std::nullopt;
+        s.wall_timeout = st.at("wall_timeout").get<bool>();
+    }
+    if (s.exit_code == 126 || (s.exit_code < 0 && s.signal == 0)) return std::nullopt;  // the child could not set up
+    return s;
+}
+
+std::optional<BatchStatus> read_batch_status(const fs::path& run_dir) {
+    try {
+        const auto text = untrusted::read_if_present(run_dir, "status.json", untrusted::Caps{}.status_bytes);
+        if (!text) return std::nullopt;
+        return parse_batch_status(*text);
+    } catch (const untrusted::Refused&) {
+        return std::nullopt;
+    }
+}
+
+std::string read_log(const fs::path& run_dir, std::size_t keep) {
+    try {
+        return untrusted::head_tail(run_dir, "log.txt", keep);
+    } catch (const untrusted::Refused& e) {
+        return std::string("(the grader did not read the log: ") + e.what() + ")";
     }
 }
 

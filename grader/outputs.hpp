@@ -1,25 +1,34 @@
-// Reading what a probe wrote, as untrusted data: the manifest's shape, file names, sizes,
-// truncation and image dimensions are all checked before anything is believed.
+// Reading what a probe wrote, as untrusted data (grader/untrusted.hpp): the manifest's shape,
+// file names, types, sizes, counts and image dimensions are all checked, and every file is
+// opened through untrusted::read, before anything is believed.
 //
-//   grader::ProbeOutputs out = grader::read_outputs(dir);
+//   grader::ProbeOutputs out = grader::read_outputs(run_dir + "/out");
 //   if (!out.error.empty()) ... "bad output: <error>"
 //   const grader::Output& dirs = out.items.at("directions");   // dirs.data, count, components
 #pragma once
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "framework/image.hpp"
+#include "framework/mesh.hpp"
+#include "grader/untrusted.hpp"
 
 namespace grader {
 
 struct Output {
-    std::string type;  // "f32" or "png"
+    std::string type;  // "f32", "png" or "gltf"
     std::size_t count = 0;
     int components = 0;
     std::vector<float> data;  // f32
     bumplab::Image image;     // png
-    std::string path;         // png: the file it was read from
+    std::string path;         // png: the file it was read from (copied only from trusted runs)
+    // gltf: the mesh, built from the arrays NAME.positions, .normals, .texcoords, .tangents and
+    // .indices of the same manifest; the .gltf file itself is never read (its URIs could name
+    // any file), and another tree gets the mesh re-encoded (write_input).
+    std::optional<bumplab::Mesh> mesh;
+    std::string encoded;  // gltf: that mesh as bumplab::encode_gltf writes it
 };
 
 struct ProbeOutputs {
@@ -31,7 +40,16 @@ struct ProbeOutputs {
     std::string renderer;
 };
 
-// Caps: manifest 1 MiB, each f32 file 256 MiB, images 8192 x 8192, renderer strings 160 bytes.
-ProbeOutputs read_outputs(const std::string& dir);
+// `dir` is a run folder's out/ (the run folder itself is the grader's). Caps: untrusted::Caps.
+ProbeOutputs read_outputs(const std::string& dir, const untrusted::Caps& caps = {});
+
+// Writes `o` as the file another tree's probe reads as its input (f32: the floats; png: the
+// pixels, encoded here; gltf: the mesh through bumplab::write_gltf, one self-contained file):
+// what a submission's run wrote reaches the reference's code only re-encoded from validated
+// values, never as the file the submission's process left.
+void write_input(const Output& o, const std::string& path);
+
+// Whether two outputs hold the same values (type, shape and every number or pixel).
+bool same_values(const Output& a, const Output& b);
 
 }  // namespace grader

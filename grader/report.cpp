@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "framework/error.hpp"
+#include "grader/untrusted.hpp"
 
 namespace grader {
 
@@ -28,7 +29,12 @@ std::string test_output(const TestResult& t) {
     for (const auto& d : t.diagnostics) s << "  likely mistake: " << d << "\n";
     if (!t.renderer_student.empty() || !t.renderer_reference.empty())
         s << "  rendered by: " << rendered_by(t) << "\n";
-    if (!t.log.empty()) s << "\n" << t.log << "\n";
+    if (!t.log.empty()) {
+        // Quoted line by line: what the code printed can never stand as a line of ours.
+        s << "\n";
+        std::istringstream log(t.log);
+        for (std::string l; std::getline(log, l);) s << "| " << l << "\n";
+    }
     return s.str();
 }
 
@@ -90,6 +96,25 @@ std::string fmt(double v) {
 
 }  // namespace
 
+Report cleaned(const Report& raw) {
+    namespace u = grader::untrusted;
+    Report r = raw;
+    r.title = u::line(r.title, 400);
+    for (auto* list : {&r.ignored_files, &r.notes, &r.renderers})
+        for (auto& s : *list) s = u::line(s, 600);
+    for (TestResult& t : r.tests) {
+        for (auto* s : {&t.name, &t.lab, &t.visibility, &t.verdict, &t.renderer_student, &t.renderer_reference,
+                        &t.image_student, &t.image_reference, &t.image_diff})
+            *s = u::line(*s, 2000);
+        for (auto* list : {&t.metrics, &t.diagnostics})
+            for (auto& s : *list) s = u::line(s, 2000);
+        t.log = u::text(t.log, 16384);
+    }
+    return r;
+}
+
+bool shown_to_student(const TestResult& t) { return t.visibility.empty() || t.visibility == "visible"; }
+
 std::vector<std::string> renderer_lines(const std::vector<TestResult>& tests) {
     std::set<std::string> yours, reference;
     for (const auto& t : tests) {
@@ -105,11 +130,12 @@ std::vector<std::string> renderer_lines(const std::vector<TestResult>& tests) {
     return lines;
 }
 
-std::string results_json(const Report& r) {
+std::string results_json(const Report& raw) {
+    const Report r = cleaned(raw);
     nlohmann::json j;
     j["score"] = total(r, false);
     j["execution_time"] = r.execution_time;
-    std::string output = summary_text(r);
+    std::string output = summary_text(r, true);
     j["output"] = output;
     j["visibility"] = "visible";
     j["stdout_visibility"] = "hidden";
@@ -134,7 +160,8 @@ std::string results_json(const Report& r) {
     return j.dump(2) + "\n";
 }
 
-std::string summary_text(const Report& r) {
+std::string summary_text(const Report& raw, bool for_student) {
+    const Report r = cleaned(raw);
     std::ostringstream s;
     s << r.title << ": " << fmt(total(r, false)) << " / " << fmt(total(r, true)) << " points\n";
     std::map<std::string, std::pair<double, double>> per_lab;
@@ -144,12 +171,22 @@ std::string summary_text(const Report& r) {
     }
     for (const auto& [lab, sc] : per_lab) s << "  " << lab << ": " << fmt(sc.first) << " / " << fmt(sc.second) << "\n";
     for (const auto& line : r.renderers) s << "  " << line << "\n";
-    for (const auto& t : r.tests)
+    int hidden = 0, hidden_failed = 0;
+    double hidden_score = 0, hidden_max = 0;
+    for (const auto& t : r.tests) {
+        if (for_student && !shown_to_student(t)) {
+            ++hidden, hidden_failed += !t.passed, hidden_score += t.score, hidden_max += t.max_score;
+            continue;
+        }
         if (!t.passed) {
             s << "  FAILED " << t.name << ": " << t.verdict;
             if (!t.diagnostics.empty()) s << " (" << t.diagnostics.front() << ")";
             s << "\n";
         }
+    }
+    if (hidden)
+        s << "  hidden tests: " << hidden << ", " << hidden_failed << " failed, " << fmt(hidden_score) << " / "
+          << fmt(hidden_max) << " points (they are named once they are published)\n";
     if (!r.ignored_files.empty()) {
         // Named, so that a file handed in under the wrong name or folder is seen (on Gradescope
         // this summary is all a student reads); a long list is cut short.
@@ -161,7 +198,8 @@ std::string summary_text(const Report& r) {
     return s.str();
 }
 
-std::string report_html(const Report& r, const std::string& out_dir) {
+std::string report_html(const Report& raw, const std::string& out_dir) {
+    const Report r = cleaned(raw);
     std::ostringstream h;
     h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>" << html_escape(r.title)
       << "</title>\n<style>\n"

@@ -37,8 +37,21 @@ struct Report {
 // images and of the reference's, and a remark when they differ.
 std::vector<std::string> renderer_lines(const std::vector<TestResult>& tests);
 
-std::string results_json(const Report& r);  // Gradescope's schema
+// Every writer below shows the report through cleaned(): each string valid UTF-8 with its
+// control characters escaped (grader/untrusted.hpp), names, verdicts and diagnostics on one
+// line each, so that nothing a submission wrote or named can forge a line, clear a terminal or
+// break the JSON. In a test's output its log's lines are quoted ("| ..."): a student's text
+// never begins a line.
+Report cleaned(const Report& r);
+
+// Whether a test is shown by name to the student now: visibility "visible" (hidden,
+// after_due_date and after_published are not, in the top-level output).
+bool shown_to_student(const TestResult& t);
+
+std::string results_json(const Report& r);  // Gradescope's schema; its "output" is summary_text(r, true)
 std::string report_html(const Report& r, const std::string& out_dir);  // images inlined from out_dir
-std::string summary_text(const Report& r);
+// The total, per lab, and each failed test with its first diagnostic. `for_student`: the
+// tests not shown_to_student are counted (how many, how many failed, their points), never named.
+std::string summary_text(const Report& r, bool for_student = false);
 
 }  // namespace grader

@@ -51,6 +51,9 @@ inline void compute_tangents(bumplab::Mesh& mesh) {
     bumplab::check_mesh(mesh, "compute_tangents");
     if (mesh.normals.size() != mesh.positions.size() || mesh.texcoords.size() != mesh.positions.size())
         throw bumplab::Error("compute_tangents: the mesh needs normals and texture coordinates");
+    // The tangents are computed, never taken: whatever the mesh carried (a file's TANGENT, a
+    // mesh the grader hands in) is gone before the lab's functions see it.
+    mesh.tangents.clear();
     const Accumulated acc = accumulate(mesh);
     if (acc.tan1.size() != mesh.positions.size() || acc.tan2.size() != mesh.positions.size())
         throw bumplab::Error("compute_tangents: accumulate must return one sum per vertex",

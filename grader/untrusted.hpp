@@ -1,0 +1,91 @@
+// Everything a child left behind, read as hostile data: the one place the grader opens a file,
+// lists a folder or shows a string that a student's process could have made, named, replaced
+// or written (docs/threat-model.md).
+//
+//   const std::string status = grader::untrusted::read(run_dir, "status.json", 4096);
+//   // throws untrusted::Refused("your code left a FIFO at status.json") and the like
+//   const std::string shown = grader::untrusted::line(name);   // valid UTF-8, no controls
+//
+// A path is a `root` the grader made (trusted: its own run folder) and a relative path below
+// it, every component of which is opened with O_NOFOLLOW and checked with fstat before the
+// next: a symbolic link anywhere, a FIFO, a socket or a device is refused by name, never
+// followed or opened for reading (a FIFO would block the grader for ever), and a file larger
+// than its cap is refused before a byte of it is read.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace grader::untrusted {
+
+// A malformed item a child left: that one test's verdict, never an error of the grading. The
+// text names the item by its path below the root ("out/render.png") and what is wrong.
+struct Refused : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+enum class Kind { missing, regular, folder, link, fifo, socket, device, other };
+// "a regular file", "a FIFO (named pipe)", "a symbolic link", ...
+const char* kind_name(Kind k);
+
+// What `rel` below `root` is, without following a link anywhere (missing when any component
+// is absent; a link or a special file where a folder should be is that kind).
+Kind kind_of(const std::filesystem::path& root, std::string_view rel);
+
+// The bytes of the regular file `rel` below `root`: refused when any component is a link,
+// when it is not a regular file, or when it holds more than max_bytes.
+std::string read(const std::filesystem::path& root, std::string_view rel, std::size_t max_bytes);
+// The same, but nothing (no exception) when the file does not exist.
+std::optional<std::string> read_if_present(const std::filesystem::path& root, std::string_view rel,
+                                           std::size_t max_bytes);
+
+// The first and last keep / 2 bytes of the regular file `rel` (the elision marked), however
+// large it is: a child's log. "" when it is missing; refused when it is not a regular file.
+std::string head_tail(const std::filesystem::path& root, std::string_view rel, std::size_t keep);
+
+struct Entry {
+    std::string name;  // bytes as the file system has them: show them through line()
+    Kind kind = Kind::other;
+    std::uint64_t size = 0;
+};
+// The entries of the folder `rel` below `root` ("" is the root), sorted by name; refused when
+// the folder is a link or holds more than max_entries.
+std::vector<Entry> list(const std::filesystem::path& root, std::string_view rel, std::size_t max_entries);
+
+// Copies the folder `rel` below `root` into the new folder `dst`: regular files and folders
+// only (links and special files are left out: `skipped` gets each one's path and kind), at most
+// max_files entries and max_bytes in all; false (and `dst` removed) when a cap is reached or a
+// write fails.
+bool copy_tree(const std::filesystem::path& root, std::string_view rel, const std::filesystem::path& dst,
+               std::size_t max_files, std::uint64_t max_bytes, std::vector<std::string>* skipped = nullptr);
+
+// Text that cannot lie, for results.json, the report, stdout and a terminal: valid UTF-8 (each
+// byte of an invalid sequence shown as \xHH), every control character shown escaped (\x1b,
+// \u009b), and so are the characters that reorder or break a line (U+2028, U+2029, the bidi
+// overrides and isolates), and it is cut at max_bytes (marked). line() escapes newlines and
+// tabs too: one line whatever it holds. text() keeps newlines and tabs.
+std::string line(std::string_view bytes, std::size_t max_bytes = 1024);
+std::string text(std::string_view bytes, std::size_t max_bytes = 1 << 16);
+// Whether `bytes` is already what line() would make of it (nothing escaped, nothing cut).
+bool is_clean_line(std::string_view bytes);
+
+// Caps on what one case's outputs may hold (outputs.cpp), chosen well above what any rubric's
+// reference writes (docs/threat-model.md gives the measured largest of each) and small enough
+// that a whole grading's untrusted data stays bounded.
+struct Caps {
+    std::size_t manifest_bytes = 1 << 20;           // manifest.json
+    std::size_t status_bytes = 4096;                // a batch's status.json
+    std::size_t outputs = 64;                       // entries of one manifest
+    std::uint64_t data_bytes = 64ull << 20;         // all .f32 files of one case together
+    std::uint64_t pixels = 16ull << 20;             // decoded pixels of all images of one case
+    int image_side = 8192;                          // either side of one image
+    std::uint64_t png_bytes = 32ull << 20;          // one PNG file
+    std::uint64_t gltf_bytes = 256ull << 20;        // one glTF file (it is never read: re-encoded)
+};
+
+}  // namespace grader::untrusted
