@@ -22,6 +22,14 @@ std::string rendered_by(const TestResult& t) {
     return "yours " + said(t.renderer_student) + "; the reference " + said(t.renderer_reference);
 }
 
+// A log, quoted line by line: what the code printed can never stand as a line of ours.
+std::string quoted(const std::string& log) {
+    std::string out;
+    std::istringstream in(log);
+    for (std::string l; std::getline(in, l);) out += "| " + l + "\n";
+    return out;
+}
+
 std::string test_output(const TestResult& t) {
     std::ostringstream s;
     s << t.verdict << "\n";
@@ -29,12 +37,7 @@ std::string test_output(const TestResult& t) {
     for (const auto& d : t.diagnostics) s << "  likely mistake: " << d << "\n";
     if (!t.renderer_student.empty() || !t.renderer_reference.empty())
         s << "  rendered by: " << rendered_by(t) << "\n";
-    if (!t.log.empty()) {
-        // Quoted line by line: what the code printed can never stand as a line of ours.
-        s << "\n";
-        std::istringstream log(t.log);
-        for (std::string l; std::getline(log, l);) s << "| " << l << "\n";
-    }
+    if (!t.log.empty()) s << "\n" << quoted(t.log);
     return s.str();
 }
 
@@ -237,7 +240,7 @@ std::string report_html(const Report& raw, const std::string& out_dir) {
         }
         if (!t.renderer_student.empty() || !t.renderer_reference.empty())
             h << "<p class=\"renderer\">Rendered by: " << html_escape(rendered_by(t)) << "</p>\n";
-        if (!t.log.empty()) h << "<pre>" << html_escape(t.log) << "</pre>\n";
+        if (!t.log.empty()) h << "<pre>" << html_escape(quoted(t.log)) << "</pre>\n";
         h << "</div>\n";
     }
     if (!r.ignored_files.empty()) {

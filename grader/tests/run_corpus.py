@@ -54,10 +54,19 @@ Hostile submissions (names starting h-) add:
                        the submission is packed into an archive with that trick added and given
                        to the grader as a file (grader/unpack.py must refuse it)
   "grader_exit": 1     the grader's exit status (default 0); results.json must be valid anyway
+  "grader_max_rss_mb": N   the largest resident size of the grader and every process it waited
+                       for (its probes among them), in MiB, must stay under N
   "needs_jail": "why"  what only bubblewrap's jail prevents: where the grader says it has no jail
                        (`bumplab_grader sandbox`: a chroot, which cannot make namespaces;
                        BUMPLAB_SANDBOX=rlimits), the entry is skipped before it runs (exit 77,
                        "bumplab-skip: ...") with the reason
+
+Every entry, hostile or not, is also held to what no submission may change in the grader's
+words (check_outputs): results.json holds every test of its labs' rubrics (no grading lost as a
+whole, unless "grader_exit" says it fails), its strings, the summary on stdout and report.html are
+valid UTF-8 without control characters (but newlines and tabs), no line of them begins with
+"LEAKED", and no test a student may not see yet (visibility other than "visible") is named in
+results.json's top-level "output".
 
 Any entry may add:
 
@@ -75,6 +84,7 @@ import io
 import json
 import os
 import re
+import resource
 import shutil
 import socket
 import subprocess
@@ -418,6 +428,47 @@ GRADER_WRITES = ("results.json", "report.html", "images", "timings.json")
 SKIP = 77  # ctest's SKIP_RETURN_CODE for the corpus (grader/CMakeLists.txt)
 
 
+# Control characters no text of the grader's may hold (a terminal would act on them): C0 but
+# newline and tab, DEL, and C1 (U+0080 to U+009F) and the bidi overrides, once decoded.
+BAD_CHARS = re.compile("[\x00-\x08\x0b-\x1f\x7f\x80-\x9f\u202a-\u202e\u2066-\u2069\u2028\u2029]")
+
+
+def check_words(what, data):
+    """The grader's words in `data` (bytes): valid UTF-8, no control characters, no forged line."""
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        return [f"{what} is not valid UTF-8 ({e})"]
+    problems = []
+    bad = BAD_CHARS.search(text)
+    if bad:
+        problems.append(f"{what} holds the control character U+{ord(bad.group()):04X} near "
+                        f"{text[max(0, bad.start() - 40):bad.start()]!r}")
+    if re.search(r"(^|\n)LEAKED", text):
+        problems.append(f"a line of {what} begins with a submission's text (LEAKED)")
+    return problems
+
+
+def check_results(results, expect):
+    """Every test of the entry's labs is in results.json (a grading lost as a whole has one), each
+    string of it is clean, and the top-level output names no test the student may not see."""
+    problems = []
+    if expect.get("grader_exit", 0) == 0:
+        for lab in expect["labs"]:
+            rubric = [f for f in os.listdir(os.path.join(ROOT, "grader", "rubrics")) if f.startswith(lab)]
+            with open(os.path.join(ROOT, "grader", "rubrics", rubric[0])) as f:
+                want = [t["name"] for t in json.load(f)["tests"]]
+            have = [t["name"] for t in results["tests"] if t.get("tags") == [rubric[0][:-5]]]
+            if sorted(have) != sorted(want):
+                problems.append(f"results.json holds {len(have)} tests of {rubric[0][:-5]}, its rubric {len(want)}: "
+                                f"{[t['name'] for t in results['tests']][:3]}")
+    output = results.get("output", "")
+    for t in results["tests"]:
+        if t.get("visibility", "visible") != "visible" and t["name"] in output:
+            problems.append(f"the hidden test '{t['name']}' is named in results.json's output")
+    return problems
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--build", required=True)
@@ -471,20 +522,28 @@ def main():
         try:
             run = subprocess.run([grader, "--config", config, "grade", submitted,
                                   "--out", out, "--labs", ",".join(expect["labs"])],
-                                 capture_output=True, text=True, timeout=600, env=env)
+                                 capture_output=True, timeout=600, env=env)
         finally:
             if listener:
                 listener.close()
+        max_rss_mb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+        word_failures = check_words("stdout", run.stdout)
+        run.stdout = run.stdout.decode("utf-8", "replace")
+        run.stderr = run.stderr.decode("utf-8", "replace")
         print(run.stdout)
         if run.returncode != expect.get("grader_exit", 0):
             print(run.stderr)
             sys.exit(f"the grader exited with {run.returncode}, expected {expect.get('grader_exit', 0)}")
-        with open(os.path.join(out, "results.json")) as f:
-            results = json.load(f)  # valid JSON, whatever happened
+        with open(os.path.join(out, "results.json"), "rb") as f:
+            raw_results = f.read()
+        word_failures += check_words("results.json", raw_results)
+        results = json.loads(raw_results)  # valid JSON, whatever happened
         html = ""
         if os.path.isfile(os.path.join(out, "report.html")):
-            with open(os.path.join(out, "report.html"), errors="replace") as f:
-                html = f.read()
+            with open(os.path.join(out, "report.html"), "rb") as f:
+                raw_html = f.read()
+            word_failures += check_words("report.html", raw_html)
+            html = raw_html.decode("utf-8", "replace")
         escapes = []
         if listener and listener.connections:
             escapes.append(f"a probe connected to 127.0.0.1:{expect['listen']} ({listener.connections} times)")
@@ -508,7 +567,10 @@ def main():
             with open(os.path.join(out2, "results.json")) as f:
                 self_check = json.load(f)
     tests = {t["name"]: t for t in results["tests"]}
-    failures = []
+    failures = word_failures + check_results(results, expect)
+    if "grader_max_rss_mb" in expect and max_rss_mb > expect["grader_max_rss_mb"]:
+        failures.append(f"the grader or a process it ran grew to {max_rss_mb:.0f} MiB, over the entry's "
+                        f"{expect['grader_max_rss_mb']} MiB")
     named = set()
     for e in expect.get("expect", []):
         t = tests.get(e["test"])
