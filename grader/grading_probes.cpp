@@ -138,12 +138,15 @@ ProbeRun finish_probe(const ProbeJob& job, const grader::RunResult& r, const gra
             pr.verdict = r.output.find("shader compile error") != std::string::npos
                              ? "compile error: a shader does not compile"
                              : "your code threw an error";
-        if (r.output.find("symbol lookup error") != std::string::npos ||
-            r.output.find("undefined symbol") != std::string::npos)
-            pr.verdict = "link error: a function the lab needs is missing";
         // Not the student's doing: the probe itself could not be started (a broken build, a
         // sandbox that failed). Named so, and counted, so that a batch grades this one again.
         if (r.verdict == grader::Verdict::could_not_start) pr.verdict = "grader error: the probe " + pr.verdict;
+        // The student's doing: the lab's library needs a symbol nothing defines (the loader
+        // then exits as a program that could not start would).
+        if (r.output.find("symbol lookup error") != std::string::npos ||
+            r.output.find("undefined symbol") != std::string::npos)
+            pr.verdict = "link error: a function the lab needs is missing (" +
+                         untrusted::line(r.output.substr(r.output.find("symbol")).substr(0, 160)) + ")";
         return pr;
     }
     pr.outputs = grader::read_outputs((job.dir / "out").string());

@@ -165,14 +165,20 @@ Stage stage_and_compile(const Config& cfg, const std::vector<LabInfo>& labs, con
         // by its lab's probe, which has them loaded, and its calls into them are bound there, as
         // a call into the framework's core would be; reading their symbol tables was most of the
         // link (80 ms a lab against 30). libgcc's static helpers (128-bit division, popcount)
-        // stay linked in, as the driver would have put them.
-        cmd.insert(cmd.end(), {"-nodefaultlibs", "-lgcc"});
+        // stay linked in, as the driver would have put them, and so does the part of glibc
+        // that every program links statically (libc_nonshared.a: atexit, at_quick_exit), or
+        // a library calling std::atexit would not load.
+        cmd.insert(cmd.end(), {"-nodefaultlibs", "-lgcc", "-lc_nonshared"});
         // The library is built in a folder of this lab's own (the only one the compile may
         // write) and moved into lib/ afterwards.
         const fs::path build_dir = work / ("build-" + lab.id), library = "liblab" + lab.id + "_code.so";
         cmd.push_back("-o");
         cmd.push_back(view.writable("build", build_dir) + "/" + library.string());
-        const grader::RunResult r = grader::run(cmd, view.at(""), private_tmp(view), compile_limits, view.jail(true));
+        // The temporary folder first: the jail lists the view's writable folders when it is made
+        // (as arguments, the two could come in either order, and the compiler's TMPDIR would
+        // then not be its own).
+        const std::vector<std::string> tmp_env = private_tmp(view);
+        const grader::RunResult r = grader::run(cmd, view.at(""), tmp_env, compile_limits, view.jail(true));
         std::error_code ec;
         if (r.verdict == grader::Verdict::ok) fs::rename(build_dir / library, work / "lib" / library, ec);
         if (r.verdict != grader::Verdict::ok) {

@@ -212,6 +212,18 @@ std::string clean(std::string_view s, std::size_t max_bytes, bool keep_lines) {
     return out;
 }
 
+// What the link `rel` below `root` points at (read, never followed); "" when it is no link.
+std::string link_target(const fs::path& root, const std::string& rel) {
+    const std::vector<std::string> parts = components(rel);
+    Kind blocked = Kind::missing;
+    std::string where;
+    Fd dir = walk(root, parts, parts.size() - 1, &blocked, &where);
+    if (dir.fd < 0) return "";
+    char buf[4096];
+    const ssize_t n = ::readlinkat(dir.fd, parts.back().c_str(), buf, sizeof buf);
+    return n > 0 ? std::string(buf, std::size_t(n)) : "";
+}
+
 }  // namespace
 
 const char* kind_name(Kind k) {
@@ -338,8 +350,16 @@ bool copy_tree(const fs::path& root, std::string_view rel, const fs::path& dst, 
                     }
                     const bool ok = put == data.size() && ::close(out) == 0;
                     if (!ok) throw Refused("");
-                } else if (skipped) {
-                    skipped->push_back(line(child) + ": " + kind_name(e.kind));
+                } else {
+                    // Kept as what they are, so that a reader of the copy refuses them by name
+                    // as it would have refused the original: a link with the same target (never
+                    // followed), a FIFO for a FIFO or any other special file.
+                    const fs::path to = p.to / e.name;
+                    const std::string target = e.kind == Kind::link ? link_target(root, child) : "";
+                    const bool made = e.kind == Kind::link && !target.empty() ? ::symlink(target.c_str(), to.c_str()) == 0
+                                                                              : ::mkfifo(to.c_str(), 0600) == 0;
+                    if (!made) throw Refused("");
+                    if (skipped) skipped->push_back(line(child) + ": " + kind_name(e.kind));
                 }
             }
         }

@@ -57,8 +57,10 @@ struct Entry {
 // the folder is a link or holds more than max_entries.
 std::vector<Entry> list(const std::filesystem::path& root, std::string_view rel, std::size_t max_entries);
 
-// Copies the folder `rel` below `root` into the new folder `dst`: regular files and folders
-// only (links and special files are left out: `skipped` gets each one's path and kind), at most
+// Copies the folder `rel` below `root` into the new folder `dst`: regular files and folders,
+// read through read(); a link is made again as a link with the same target (read, never
+// followed) and any other special file as a FIFO, so that a reader of the copy refuses it by
+// name as it would have the original (`skipped` gets each one's path and kind). At most
 // max_files entries and max_bytes in all; false (and `dst` removed) when a cap is reached or a
 // write fails.
 bool copy_tree(const std::filesystem::path& root, std::string_view rel, const std::filesystem::path& dst,
