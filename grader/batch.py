@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Grades a whole class with the grader, resumably, and merges the outputs of shards.
 
-  batch.py [--build BUILD] grade CLASS_DIR --out DIR [--jobs N] [--shard I/N] [--labs 01,02]
+  batch.py [--build BUILD] [--config FILE] grade CLASS_DIR --out DIR [--jobs N] [--shard I/N] [--labs 01,02]
                                  [--regrade] [--timeout SECONDS]
   batch.py merge OUT SHARD_DIR... [--partial]
 
@@ -24,11 +24,20 @@ Nothing is lost when the run dies at any moment (kill -9 included):
 - summary.csv and index.html are written to DIR/.work and renamed into place, and are always
   rebuilt from the finished student folders, never updated incrementally;
 - the next run of the same command takes DIR's lock, removes DIR/.work (the half-graded
-  students and temporary files of the dead run: the grader's TMPDIR points inside it),
-  keeps each finished student whose submission's hash and labs are unchanged, and grades the
-  rest. A student whose grader crashed (no valid results.json) is retried; one whose grading
+  students of the dead run) and the dead run's temporary folder (the graders' TMPDIR, in the
+  system's temporary folder: DIR/.work/tmp-root names it), keeps each finished student whose
+  submission's hash and labs are unchanged, and grades the rest. A student whose grader crashed (no valid results.json) is retried; one whose grading
   failed cleanly (the grader's exit status 1, e.g. a refused archive) is kept, as the same
   input fails the same way.
+
+Student code graded beside a classmate's must not reach it. So no grader's command line, which
+every process of the machine may read in /proc, names a submission or an output folder: each
+grader is given them in its environment (BUMPLAB_GRADE_SUBMISSION, BUMPLAB_GRADE_OUT), which
+only its own uid may read. Its TMPDIR is a folder named by a number in a temporary folder of the
+batch's own, outside the class and the output folders. And where the graders run without
+bubblewrap as root (the fallback: docs/grader.md, "Without bubblewrap"), the whole class folder
+and the output folder are closed to student code before the first grading starts, as the grader
+closes its own trees (an ACL entry for the student group on each top folder).
 
 --shard I/N (0-based: 0 <= I < N, as Slurm's SLURM_ARRAY_TASK_ID with --array=0-(N-1)) keeps
 the students whose id hashes to I: int(sha256(id)[:16 hex digits]) % N, independent of the
@@ -43,6 +52,7 @@ Python 3 standard library only.
 import argparse
 import concurrent.futures
 import csv
+import errno
 import fcntl
 import hashlib
 import html
@@ -51,8 +61,10 @@ import json
 import os
 import shutil
 import signal
+import struct
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 import urllib.parse
@@ -200,6 +212,82 @@ class Lock:
         except BlockingIOError:
             raise UsageError(f"{out}: another grade-batch or merge-shards is writing this folder now; "
                              "wait for it to end, or give another --out")
+
+
+# --- closing the class to student code ------------------------------------------------------
+
+STUDENT_GROUP = 999999  # grader/view.hpp, kStudentGroup: every student process of the fallback
+ACL_USER_OBJ, ACL_USER, ACL_GROUP_OBJ, ACL_GROUP, ACL_MASK, ACL_OTHER = 0x01, 0x02, 0x04, 0x08, 0x10, 0x20
+NO_ID = 0xFFFFFFFF
+
+
+def close_to_students(path):
+    """Refuses the student group everything in the folder `path` with an ACL entry, as
+    grader::protect_trees does (grader/view.cpp, grader/process.cpp set_student_group_acl):
+    POSIX ACLs check a matching group entry and do not fall through to "other", so every other
+    user keeps what it had. Where the file system has no ACLs, the folder's "other" bits go.
+    Returns what was done, for the messages."""
+    st = os.stat(path)
+    try:
+        raw = os.getxattr(path, "system.posix_acl_access")
+        entries = [struct.unpack_from("<HHI", raw, 4 + 8 * i) for i in range((len(raw) - 4) // 8)]
+    except OSError as e:
+        if e.errno in (errno.ENOTSUP, errno.EOPNOTSUPP):
+            os.chmod(path, st.st_mode & 0o7770)
+            return "closed to all other users (no ACLs there)"
+        # No ACL yet: the one the mode stands for.
+        entries = [(ACL_USER_OBJ, (st.st_mode >> 6) & 7, NO_ID), (ACL_GROUP_OBJ, (st.st_mode >> 3) & 7, NO_ID),
+                   (ACL_OTHER, st.st_mode & 7, NO_ID)]
+    if (ACL_GROUP, 0, STUDENT_GROUP) in entries:
+        return "closed to student code"
+    entries = [e for e in entries if not (e[0] == ACL_GROUP and e[2] == STUDENT_GROUP)]
+    entries.append((ACL_GROUP, 0, STUDENT_GROUP))
+    if not any(e[0] == ACL_MASK for e in entries):
+        mask = 0
+        for tag, perm, _ in entries:
+            if tag in (ACL_USER, ACL_GROUP_OBJ, ACL_GROUP):
+                mask |= perm
+        entries.append((ACL_MASK, mask, NO_ID))
+    entries.sort(key=lambda e: (e[0], e[2]))
+    data = struct.pack("<I", 2) + b"".join(struct.pack("<HHI", *e) for e in entries)
+    try:
+        os.setxattr(path, "system.posix_acl_access", data)
+    except OSError as e:
+        if e.errno not in (errno.ENOTSUP, errno.EOPNOTSUPP):
+            raise
+        os.chmod(path, st.st_mode & 0o7770)
+        return "closed to all other users (no ACLs there)"
+    return "closed to student code"
+
+
+def inside(path, tree):
+    path, tree = os.path.realpath(path), os.path.realpath(tree)
+    return path == tree or path.startswith(tree.rstrip("/") + "/")
+
+
+def batch_tmp_root(out, protected):
+    """The batch's own temporary folder, in the system's temporary folder unless that lies in
+    a protected tree (then /tmp): passable by the fallback's student uids (mode 0711), whose
+    scratch folders are below it. Its path is kept in DIR/.work/tmp-root, so that the next run
+    removes it if this one dies."""
+    base = tempfile.gettempdir()
+    if any(inside(base, t) for t in protected):
+        base = "/tmp"
+    root = tempfile.mkdtemp(prefix="bumplab-batch-", dir=base)
+    os.chmod(root, 0o711)
+    write_atomic(os.path.join(out, ".work", "tmp-root"), root + "\n", os.path.join(out, ".work"))
+    return root
+
+
+def remove_dead_tmp_root(out):
+    """The temporary folder of a run that died, named in DIR/.work/tmp-root."""
+    try:
+        with open(os.path.join(out, ".work", "tmp-root"), encoding="utf-8") as f:
+            root = f.read().strip()
+    except OSError:
+        return
+    if os.path.basename(root).startswith("bumplab-batch-") and os.path.isdir(root) and not os.path.islink(root):
+        remove_tree(root)
 
 
 # --- the finished students -------------------------------------------------------------------
@@ -379,14 +467,21 @@ def grade_one(ctx, sub, digest):
     """Grades one submission into DIR/.work/ID; returns (ready folder, done)."""
     tmp = os.path.join(ctx.out, ".work", sub.id)
     remove_tree(tmp)
-    os.makedirs(os.path.join(tmp, ".tmp"))
-    cmd = [ctx.grader, "--config", ctx.config, "grade", os.path.abspath(sub.path), "--out", tmp,
-           "--jobs", str(ctx.grader_jobs)]
+    os.makedirs(tmp)
+    with ctx.lock:
+        scratch = os.path.join(ctx.tmp_root, str(ctx.graders))
+        ctx.graders += 1
+    os.makedirs(scratch)
+    os.chmod(scratch, 0o711)
+    # The submission and the output folder in the grader's environment, not on its command
+    # line: that is readable by every process, a classmate's graded beside it included.
+    cmd = [ctx.grader, "--config", ctx.config, "grade", "--jobs", str(ctx.grader_jobs)]
     if ctx.labs:
         cmd += ["--labs", ",".join(ctx.labs)]
-    # The grader's temporary files go inside the student's work folder, so a killed run's
-    # leftovers are all under DIR/.work.
-    env = dict(os.environ, TMPDIR=os.path.join(tmp, ".tmp"))
+    # The grader's temporary files go into the batch's temporary folder (outside the class
+    # and the output folders, which are closed to student code), under a number, not the id.
+    env = dict(os.environ, TMPDIR=scratch, BUMPLAB_GRADE_SUBMISSION=os.path.abspath(sub.path),
+               BUMPLAB_GRADE_OUT=tmp)
     log_path = os.path.join(tmp, "grader.log")
     why = None
     with open(log_path, "wb") as log:
@@ -397,8 +492,8 @@ def grade_one(ctx, sub, digest):
             p.kill()
             rc = p.wait()
             why = f"the grader took longer than {ctx.timeout:g} s (--timeout) and was stopped"
-    for leftover in (".tmp", ".work", ".unpacked"):
-        remove_tree(os.path.join(tmp, leftover))
+    if not os.environ.get("BUMPLAB_KEEP_WORK"):  # kept for debugging, the grader's log says where
+        remove_tree(scratch)
     with open(log_path, "rb") as f:
         text = f.read().decode("utf-8", "replace")
     final = os.path.join(ctx.out, "students", sub.id)
@@ -465,7 +560,7 @@ def cmd_grade(args):
     build = os.path.abspath(args.build)
     ctx = Context()
     ctx.grader = os.path.join(build, "bin", "bumplab_grader")
-    ctx.config = os.path.join(build, "grader", "config.json")
+    ctx.config = os.path.abspath(args.config) if args.config else os.path.join(build, "grader", "config.json")
     for f in (ctx.grader, ctx.config):
         if not os.path.exists(f):
             raise UsageError(f"{f} is missing: build the grader first (./bumplab grade-batch does)")
@@ -492,11 +587,20 @@ def cmd_grade(args):
     _lock = Lock(ctx.out)
     work = os.path.join(ctx.out, ".work")
     if os.path.exists(work):
-        left = sorted(os.listdir(work))
+        remove_dead_tmp_root(ctx.out)
+        left = sorted(set(os.listdir(work)) - {"tmp-root"})
         remove_tree(work)
         if left:
             say(f"removed the leftovers of an interrupted run: {', '.join(left)}")
     os.makedirs(os.path.join(ctx.out, "students"), exist_ok=True)
+    # Without bubblewrap, as root, every student's code runs as a uid of its own: the whole
+    # class and every student's results are closed to it before the first grading.
+    if os.geteuid() == 0 and subprocess.run([ctx.grader, "--config", ctx.config, "sandbox"],
+                                            capture_output=True).returncode != 0:
+        for folder in (os.path.abspath(args.class_dir), ctx.out):
+            say(f"without bubblewrap, {folder} is {close_to_students(folder)} (student code runs as a uid of its own)")
+    ctx.tmp_root = batch_tmp_root(ctx.out, [args.class_dir, ctx.out, ROOT, build])
+    ctx.graders, ctx.lock = 0, threading.Lock()
     write_batch_json(ctx, selection, False)
 
     # Which finished students stay: same submission content, same labs, not a crash.
@@ -552,6 +656,8 @@ def cmd_grade(args):
     missing = sorted(selected_ids - set(students))
     write_summary(ctx.out, students, title)
     write_batch_json(ctx, selection, not missing)
+    if not os.environ.get("BUMPLAB_KEEP_WORK"):
+        remove_tree(ctx.tmp_root)
     remove_tree(work)
     total = sum(float(d["score"]) for d, _ in students.values())
     say(f"{len(students)} students in {os.path.join(ctx.out, 'summary.csv')} and index.html"
@@ -643,6 +749,7 @@ def cmd_merge(args):
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="batch.py", description="Grades a class; merges shards (docs/instructor.md).")
     ap.add_argument("--build", default=os.path.join(ROOT, "build"), help="the build folder (default: build/)")
+    ap.add_argument("--config", metavar="FILE", help="the grader's configuration (default: BUILD/grader/config.json)")
     sub = ap.add_subparsers(dest="command", required=True)
     g = sub.add_parser("grade", help="grade every submission of CLASS_DIR into DIR")
     g.add_argument("class_dir", metavar="CLASS_DIR")

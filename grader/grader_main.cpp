@@ -1,6 +1,8 @@
 // bumplab_grader: grades a submission against the reference solutions (see docs/grader.md).
 //
 //   bumplab_grader --config build/grader/config.json grade SUBMISSION --out DIR [--labs 01,02]
+//   BUMPLAB_GRADE_SUBMISSION=... BUMPLAB_GRADE_OUT=... bumplab_grader --config ... grade
+//                                                      the same, the paths in no command line
 //   bumplab_grader --config ... check [LAB] [--reference-data DIR]   the public tests, shipped
 //                                                      reference data (grader/reference)
 //   bumplab_grader --config ... reference --out DIR    reference data from solutions/
@@ -15,6 +17,14 @@ using namespace grader;
 
 namespace {
 
+// Whether `path` is `tree` or lies inside it (both as they are on disk, links resolved).
+bool inside(const fs::path& path, const std::string& tree) {
+    std::error_code ec;
+    const fs::path p = fs::weakly_canonical(path, ec), t = fs::weakly_canonical(tree, ec);
+    if (ec || t.empty() || t == t.root_path()) return false;
+    return std::mismatch(t.begin(), t.end(), p.begin(), p.end()).first == t.end();
+}
+
 // Whether every folder from / down to `dir` lets other users pass (o+x).
 bool passable_by_others(const fs::path& dir) {
     std::error_code ec;
@@ -26,8 +36,20 @@ bool passable_by_others(const fs::path& dir) {
     }
 }
 
+// The archive's name in the unpacking's view: a neutral one with the archive's extension, so
+// that the child's command line, which every process may read, names no student.
+std::string archive_name(const std::string& path) {
+    std::string name = fs::path(path).filename().string();
+    std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    for (const char* ext : {".tar.gz", ".tgz", ".zip", ".tar"})
+        if (name.size() > std::strlen(ext) && name.compare(name.size() - std::strlen(ext), std::string::npos, ext) == 0)
+            return std::string("submission") + ext;
+    return "submission";
+}
+
 int usage() {
     std::cerr << "usage: bumplab_grader --config FILE grade SUBMISSION --out DIR [--labs 01,02]\n"
+                 "       bumplab_grader --config FILE grade [--labs 01,02]   (BUMPLAB_GRADE_SUBMISSION, BUMPLAB_GRADE_OUT)\n"
                  "       bumplab_grader --config FILE check [LAB] [--out DIR]\n"
                  "       bumplab_grader --config FILE reference --out DIR\n"
                  "       bumplab_grader --config FILE sandbox      (which sandbox; exit 0 with the jail, 1 without)\n";
@@ -63,14 +85,39 @@ int main(int argc, char** argv) {
             return 2;
         }
     }
+    // A class's grader (grader/batch.py) is given the submission and the output folder in its
+    // environment, which only its own uid (and root) may read in /proc, instead of on its
+    // command line, which every process of the machine may read: student code graded beside
+    // it would find its classmates' submissions there.
+    if (command == "grade") {
+        const char* sub = std::getenv("BUMPLAB_GRADE_SUBMISSION");
+        const char* out = std::getenv("BUMPLAB_GRADE_OUT");
+        if (positional.empty() && sub && *sub) positional.push_back(sub);
+        if (opt.out.empty() && out && *out) opt.out = out;
+    }
     try {
         if (opt.config.empty() || command.empty()) return usage();
         const Config cfg = load_config(opt.config);
+        const bool fallback_as_root = geteuid() == 0 && !grader::jail_works();
         // The scratch folder (struct Scratch), removed however main() ends. Without the jail,
         // as root, student code runs as other uids, which must pass through every folder above
-        // it: a private TMPDIR (mode 0700) would shut them out of their own views.
+        // it: a private TMPDIR (mode 0700) would shut them out of their own views. Nor may it
+        // lie inside a tree that is closed to student code (protect_trees below): a TMPDIR in
+        // the output folder once made every compile of a class fail ("Permission denied").
         fs::path temp = fs::temp_directory_path();
-        if (geteuid() == 0 && !grader::jail_works() && !passable_by_others(temp)) {
+        if (fallback_as_root) {
+            std::vector<std::string> trees = {cfg.source_dir, cfg.build_dir};
+            if (!opt.out.empty()) trees.push_back(fs::absolute(opt.out).string());
+            if (command == "grade" && positional.size() == 1) trees.push_back(fs::absolute(positional[0]).string());
+            for (const auto& t : trees)
+                if (inside(temp, t)) {
+                    std::cerr << "bumplab_grader: TMPDIR " << temp.string() << " lies inside " << t
+                              << ", which is closed to student code without bubblewrap; the scratch folder goes into /tmp\n";
+                    temp = "/tmp";
+                    break;
+                }
+        }
+        if (fallback_as_root && !passable_by_others(temp)) {
             if (!passable_by_others("/tmp"))
                 throw bumplab::Error(temp.string() + " and /tmp are closed to other users, and without bubblewrap student code runs as a uid of its own",
                                      "set TMPDIR to a folder every user may pass through (chmod o+x), such as /tmp");
@@ -103,6 +150,13 @@ int main(int argc, char** argv) {
             if (positional.size() != 1 || opt.out.empty()) return usage();
             opt.submission = positional[0];
             given_submission = fs::absolute(opt.submission).string();
+            // Without the jail, the machine's shared folders are closed to student code (an
+            // ACL entry each) before any of it runs, the unpacking of an archive included.
+            if (fallback_as_root)
+                for (const auto& f : grader::open_shared_folders())
+                    std::cerr << "bumplab_grader: without bubblewrap, " << f
+                              << " has no ACLs: student code may write there; its bytes count against its disk quota, "
+                                 "and are removed after each run\n";
             if (fs::is_regular_file(opt.submission)) {
                 // An archive: unpacked safely (grader/unpack.py) in a sandbox of its own, which
                 // sees the archive and unpack.py and writes only the unpacked folder.
@@ -113,9 +167,10 @@ int main(int argc, char** argv) {
                 grader::View view(scratch.next_view("unpack"));
                 const std::vector<std::string> cmd = {
                     "/usr/bin/python3", view.file("unpack.py", fs::path(cfg.source_dir) / "grader" / "unpack.py"),
-                    view.file("in/" + fs::path(opt.submission).filename().string(), fs::absolute(opt.submission)),
+                    view.file("in/" + archive_name(opt.submission), fs::absolute(opt.submission)),
                     view.writable("out", unpacked) + "/submission"};
-                const grader::RunResult r = grader::run(cmd, view.at("out"), private_tmp(view), lim, view.jail(true));
+                const std::vector<std::string> tmp_env = private_tmp(view);  // before the jail lists its folders
+                const grader::RunResult r = grader::run(cmd, view.at("out"), tmp_env, lim, view.jail(true));
                 if (r.verdict != grader::Verdict::ok) {
                     fs::remove_all(unpacked);  // whatever it unpacked before it was refused
                     throw bumplab::Error(opt.submission + ": the archive cannot be used: " + r.output,

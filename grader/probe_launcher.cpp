@@ -18,6 +18,9 @@
 // nscd for the user's name when Mesa looks for its shader cache (measured with strace -f on
 // both backends: the only sockets a probe opens); any other family is blocked like the rest.
 // clone3 answers ENOSYS, so that glibc falls back to clone, whose flags the filter can read.
+// ioctl is blocked for two requests only: TIOCSTI and TIOCLINUX, which push characters into a
+// terminal's input as if typed there (the grader's children have no controlling terminal
+// either: grader/process.cpp starts each in a session of its own).
 //
 // Each case's process adds a second filter, which blocks starting a process at all (fork,
 // vfork, clone without CLONE_THREAD: grader/probe_main.cpp, forbid_new_processes); the batch
@@ -38,6 +41,7 @@
 #include <sched.h>
 #include <ucontext.h>
 #include <seccomp.h>
+#include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -69,6 +73,10 @@ void on_sigsys(int, siginfo_t* info, void* context) {
                                                   CLONE_NEWIPC | CLONE_NEWUTS | CLONE_NEWCGROUP)))
             name = "fork";
     }
+    // ioctl: which of the two requests (the kernel reads the request as 32 bits, so does this).
+    if (info->si_syscall == SCMP_SYS(ioctl) && context)
+        name = (unsigned)static_cast<ucontext_t*>(context)->uc_mcontext.gregs[REG_RSI] == TIOCLINUX ? "ioctl TIOCLINUX"
+                                                                                                 : "ioctl TIOCSTI";
 #else
     (void)context;
 #endif
@@ -109,6 +117,11 @@ bool install_filter() {
     for (const unsigned long flag : {CLONE_NEWNS, CLONE_NEWUSER, CLONE_NEWPID, CLONE_NEWNET, CLONE_NEWIPC,
                                      CLONE_NEWUTS, CLONE_NEWCGROUP})
         ok = ok && seccomp_rule_add(ctx, SCMP_ACT_TRAP, clone_nr, 1, SCMP_A0(SCMP_CMP_MASKED_EQ, flag, flag)) == 0;
+    // ioctl: TIOCSTI and TIOCLINUX, compared as the kernel reads them (the low 32 bits).
+    const int ioctl_nr = SCMP_SYS(ioctl);
+    if (blocked_count < int(sizeof blocked / sizeof blocked[0])) blocked[blocked_count++] = {"ioctl TIOCSTI", ioctl_nr};
+    for (const unsigned long request : {(unsigned long)TIOCSTI, (unsigned long)TIOCLINUX})
+        ok = ok && seccomp_rule_add(ctx, SCMP_ACT_TRAP, ioctl_nr, 1, SCMP_A1(SCMP_CMP_MASKED_EQ, 0xFFFFFFFFul, request)) == 0;
     const int clone3_nr = seccomp_syscall_resolve_name("clone3");
     if (clone3_nr != __NR_SCMP_ERROR) ok = ok && seccomp_rule_add(ctx, SCMP_ACT_ERRNO(ENOSYS), clone3_nr, 0) == 0;
     if (ok) {

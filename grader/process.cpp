@@ -10,12 +10,22 @@
 #include <ctime>
 #include <fcntl.h>
 #include <filesystem>
+#include <fstream>
+#include <cstdint>
+#include <dirent.h>
 #include <sstream>
+#include <stdexcept>
+#include <sys/file.h>
+#include <sys/ipc.h>
+#include <sys/msg.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
+#include <sys/sem.h>
+#include <sys/shm.h>
 #include <sys/stat.h>
 #include <sys/syscall.h>
 #include <sys/wait.h>
+#include <sys/xattr.h>
 #include <grp.h>
 #include <thread>
 #include <unistd.h>
@@ -48,11 +58,12 @@ long long tree_bytes(const std::vector<std::string>& dirs) {
     return total;
 }
 
-// The jailed child's uid outside the jail. As root, every run gets a uid of its own
-// (1000000 + the calling thread's id: thread ids are unique among live tasks, and each
-// thread runs one child at a time and sweeps its uid after it), so the process-count limit,
-// which root bypasses, binds and one run's fork bomb cannot starve another's threads. As another user the child keeps that user's uid (mapped to 65534 inside).
-uid_t jail_uid() { return geteuid() == 0 ? uid_t(1000000 + syscall(SYS_gettid)) : geteuid(); }
+// Where new_child_uid() keeps its counter: the first of these folders that is root's, or
+// can be made so. /var/lib outlives a reboot, so a uid is not handed out again after one
+// either (a file a killed grader's child left would otherwise be the next child's).
+const char* const kUidFolders[] = {"/var/lib/bumplab", "/run/bumplab"};
+constexpr unsigned kFirstChildUid = 1000000;
+constexpr unsigned long long kChildUids = 1ull << 30;
 
 // Every host folder the child may write, whatever place it has inside.
 std::vector<std::string> writable_dirs(const Jail& jail) {
@@ -185,7 +196,293 @@ const JailCheck& jail_check() {
 
 bool jail_works() { return jail_check().works; }
 
-unsigned child_uid() { return unsigned(jail_uid()); }
+unsigned new_child_uid() {
+    if (geteuid() != 0) return geteuid();
+    std::string why;
+    for (const char* dir : kUidFolders) {
+        mkdir(dir, 0700);
+        struct stat st {};
+        if (lstat(dir, &st) != 0 || !S_ISDIR(st.st_mode) || st.st_uid != 0) {
+            why += std::string(why.empty() ? "" : "; ") + dir + ": not a folder of root's";
+            continue;
+        }
+        if ((st.st_mode & 077) != 0) chmod(dir, 0700);
+        const std::string file = std::string(dir) + "/child-uids";
+        const int fd = open(file.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0600);
+        struct stat fst {};
+        if (fd < 0 || fstat(fd, &fst) != 0 || !S_ISREG(fst.st_mode) || fst.st_uid != 0) {
+            why += std::string(why.empty() ? "" : "; ") + file + ": " + (fd < 0 ? std::strerror(errno) : "not root's file");
+            if (fd >= 0) close(fd);
+            continue;
+        }
+        while (flock(fd, LOCK_EX) != 0 && errno == EINTR) {
+        }
+        char buf[32] = {};
+        const ssize_t got = pread(fd, buf, sizeof buf - 1, 0);
+        const unsigned long long n = got > 0 ? std::strtoull(buf, nullptr, 10) : 0;
+        const std::string next = std::to_string(n + 1) + "\n";
+        const bool written = pwrite(fd, next.data(), next.size(), 0) == ssize_t(next.size()) &&
+                             ftruncate(fd, off_t(next.size())) == 0;
+        close(fd);  // and the lock with it
+        if (!written) {
+            why += std::string(why.empty() ? "" : "; ") + file + ": cannot be written";
+            continue;
+        }
+        return kFirstChildUid + unsigned(n % kChildUids);
+    }
+    throw std::runtime_error("no uid of its own for a child: " + why);
+}
+
+namespace {
+
+// POSIX ACLs as the kernel stores them (the "system.posix_acl_access" attribute,
+// linux/posix_acl_xattr.h): a version, then (tag, permissions, id) entries sorted by tag and id.
+constexpr std::uint32_t kAclVersion = 2;
+constexpr std::uint16_t kUserObj = 0x01, kUser = 0x02, kGroupObj = 0x04, kGroup = 0x08, kMask = 0x10, kOther = 0x20;
+struct AclEntry {
+    std::uint16_t tag, perm;
+    std::uint32_t id;
+};
+
+}  // namespace
+
+bool set_student_group_acl(const std::string& dir, unsigned perm) {
+    struct stat st {};
+    if (stat(dir.c_str(), &st) != 0) return false;
+    std::vector<AclEntry> acl;
+    std::vector<unsigned char> buf(4096);
+    const ssize_t n = getxattr(dir.c_str(), "system.posix_acl_access", buf.data(), buf.size());
+    if (n >= 4) {
+        for (ssize_t at = 4; at + 8 <= n; at += 8) {
+            AclEntry e;
+            std::memcpy(&e.tag, &buf[std::size_t(at)], 2), std::memcpy(&e.perm, &buf[std::size_t(at) + 2], 2),
+                std::memcpy(&e.id, &buf[std::size_t(at) + 4], 4);
+            acl.push_back(e);
+        }
+    } else {  // none yet: the one the mode stands for
+        acl = {{kUserObj, std::uint16_t((st.st_mode >> 6) & 7), 0xFFFFFFFFu},
+               {kGroupObj, std::uint16_t((st.st_mode >> 3) & 7), 0xFFFFFFFFu},
+               {kOther, std::uint16_t(st.st_mode & 7), 0xFFFFFFFFu}};
+    }
+    for (const AclEntry& e : acl)
+        if (e.tag == kGroup && e.id == kStudentGroup && e.perm == perm) return true;  // there already
+    acl.erase(std::remove_if(acl.begin(), acl.end(), [](const AclEntry& e) { return e.tag == kGroup && e.id == kStudentGroup; }),
+              acl.end());
+    acl.push_back({kGroup, std::uint16_t(perm & 7), kStudentGroup});
+    // A named entry needs a mask; one that lets the owning group keep what it has (and lets
+    // the student group's entry mean what it says).
+    if (std::none_of(acl.begin(), acl.end(), [](const AclEntry& e) { return e.tag == kMask; })) {
+        std::uint16_t mask = 0;
+        for (const AclEntry& e : acl)
+            if (e.tag == kGroupObj || e.tag == kGroup || e.tag == kUser) mask |= e.perm;
+        acl.push_back({kMask, mask, 0xFFFFFFFFu});
+    }
+    std::sort(acl.begin(), acl.end(), [](const AclEntry& a, const AclEntry& b) {
+        return a.tag != b.tag ? a.tag < b.tag : a.id < b.id;
+    });
+    std::vector<unsigned char> out(4 + 8 * acl.size());
+    std::memcpy(out.data(), &kAclVersion, 4);
+    for (std::size_t i = 0; i < acl.size(); ++i) {
+        std::memcpy(&out[4 + 8 * i], &acl[i].tag, 2), std::memcpy(&out[4 + 8 * i + 2], &acl[i].perm, 2),
+            std::memcpy(&out[4 + 8 * i + 4], &acl[i].id, 4);
+    }
+    // The kernel sets the mode's permission bits from the ACL and keeps the sticky bit (/tmp's).
+    return setxattr(dir.c_str(), "system.posix_acl_access", out.data(), out.size(), 0) == 0;
+}
+
+namespace {
+
+struct SharedFolders {
+    std::vector<std::string> all;   // each once (/var/lock is /run/lock's link)
+    std::vector<std::string> open;  // not closed by an ACL: watched while a child runs
+};
+
+SharedFolders find_shared_folders() {
+    SharedFolders f;
+    std::vector<std::pair<dev_t, ino_t>> seen;
+    for (const char* d : {"/tmp", "/var/tmp", "/dev/shm", "/run/lock", "/var/lock", "/dev/mqueue"}) {
+        struct stat st {};
+        if (stat(d, &st) != 0 || !S_ISDIR(st.st_mode) || !(st.st_mode & S_IWOTH)) continue;
+        if (std::find(seen.begin(), seen.end(), std::make_pair(st.st_dev, st.st_ino)) != seen.end()) continue;
+        seen.emplace_back(st.st_dev, st.st_ino);
+        f.all.push_back(d);
+    }
+    if (geteuid() != 0 || jail_works()) return f;
+    for (const auto& d : f.all) {
+        // 1: pass through (the scratch folder below is the children's way to their own
+        // folders), list nothing, create nothing. The world-writable folders right inside
+        // (/tmp/.X11-unix, ...) get the same.
+        bool closed = set_student_group_acl(d, 1);
+        std::error_code ec;
+        for (auto it = fs::directory_iterator(d, ec); !ec && it != fs::directory_iterator(); it.increment(ec)) {
+            struct stat st {};
+            if (lstat(it->path().c_str(), &st) == 0 && S_ISDIR(st.st_mode) && (st.st_mode & S_IWOTH))
+                closed = set_student_group_acl(it->path().string(), 1) && closed;
+        }
+        if (!closed) f.open.push_back(d);
+    }
+    return f;
+}
+
+const SharedFolders& shared_folders() {
+    static const SharedFolders folders = find_shared_folders();  // once per process
+    return folders;
+}
+
+// A walk of the shared folders for what one uid owns there, following no link and
+// crossing into no other file system, each folder opened relative to the one above it
+// (O_NOFOLLOW), so that a link put in place meanwhile by another run leads nowhere.
+struct OwnedWalk {
+    uid_t uid;
+    bool remove;  // remove what the uid owns; otherwise count its bytes
+    std::vector<std::pair<dev_t, ino_t>> skip;  // the run's own folders, which are its uid's too
+    std::chrono::steady_clock::time_point deadline;
+    long long bytes = 0;
+    bool late() const { return std::chrono::steady_clock::now() > deadline; }
+};
+
+// Calls f(name, stat) for each entry of the folder open as `dirfd`.
+template <class F>
+void each_entry(int dirfd, F&& f) {
+    const int fd = openat(dirfd, ".", O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd < 0) return;
+    DIR* d = fdopendir(fd);
+    if (!d) {
+        close(fd);
+        return;
+    }
+    while (const dirent* e = readdir(d)) {
+        if (std::strcmp(e->d_name, ".") == 0 || std::strcmp(e->d_name, "..") == 0) continue;
+        struct stat st {};
+        if (fstatat(dirfd, e->d_name, &st, AT_SYMLINK_NOFOLLOW) != 0) continue;
+        if (!f(e->d_name, st)) break;
+    }
+    closedir(d);
+}
+
+// Removes everything inside the folder open as `dirfd` (the uid's own folder: all of it goes).
+void empty_folder(int dirfd, dev_t dev, OwnedWalk& w, int depth) {
+    each_entry(dirfd, [&](const char* name, const struct stat& st) {
+        if (S_ISDIR(st.st_mode)) {
+            if (st.st_dev != dev || depth > 64) return true;  // a mount point: left alone
+            const int fd = openat(dirfd, name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+            if (fd >= 0) empty_folder(fd, dev, w, depth + 1), close(fd);
+            unlinkat(dirfd, name, AT_REMOVEDIR);
+        } else {
+            unlinkat(dirfd, name, 0);
+        }
+        return !w.late();
+    });
+}
+
+void walk_owned(int dirfd, dev_t dev, OwnedWalk& w, int depth) {
+    each_entry(dirfd, [&](const char* name, const struct stat& st) {
+        if (std::find(w.skip.begin(), w.skip.end(), std::make_pair(st.st_dev, st.st_ino)) != w.skip.end()) return true;
+        const bool owned = st.st_uid == w.uid;
+        if (owned && w.remove) {
+            if (S_ISDIR(st.st_mode)) {
+                const int fd = openat(dirfd, name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+                if (fd >= 0) empty_folder(fd, dev, w, depth + 1), close(fd);
+                unlinkat(dirfd, name, AT_REMOVEDIR);
+            } else {
+                unlinkat(dirfd, name, 0);
+            }
+        } else if (S_ISREG(st.st_mode) && owned) {
+            w.bytes += (long long)st.st_size;
+        } else if (S_ISDIR(st.st_mode) && st.st_dev == dev && depth < 32 && (owned || (st.st_mode & S_IXOTH))) {
+            // A folder every user may pass through may hold one the uid could write.
+            const int fd = openat(dirfd, name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+            if (fd >= 0) walk_owned(fd, dev, w, depth + 1), close(fd);
+        }
+        return !w.late();
+    });
+}
+
+void walk_shared(const std::vector<std::string>& roots, OwnedWalk& w) {
+    for (const auto& root : roots) {
+        const int fd = open(root.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+        struct stat st {};
+        if (fd < 0) continue;
+        if (fstat(fd, &st) == 0) walk_owned(fd, st.st_dev, w, 0);
+        close(fd);
+    }
+}
+
+// The (device, inode) of each folder, to leave out of a walk.
+std::vector<std::pair<dev_t, ino_t>> identities(const std::vector<std::string>& dirs) {
+    std::vector<std::pair<dev_t, ino_t>> ids;
+    for (const auto& d : dirs) {
+        struct stat st {};
+        if (lstat(d.c_str(), &st) == 0) ids.emplace_back(st.st_dev, st.st_ino);
+    }
+    return ids;
+}
+
+// System V shared memory, message queues and semaphores of `uid`: they outlive their
+// processes, in no folder (/proc/sysvipc lists them). The jail has an IPC namespace of its own.
+void remove_ipc(uid_t uid) {
+    for (const char* kind : {"shm", "msg", "sem"}) {
+        std::ifstream in(std::string("/proc/sysvipc/") + kind);
+        std::string header;
+        if (!std::getline(in, header)) continue;
+        std::vector<std::string> names;
+        std::stringstream hs(header);
+        for (std::string w; hs >> w;) names.push_back(w);
+        auto column = [&](const std::string& name) {
+            return std::size_t(std::find(names.begin(), names.end(), name) - names.begin());
+        };
+        const std::size_t id_at = 1, uid_at = column("uid"), cuid_at = column("cuid");
+        for (std::string line; std::getline(in, line);) {
+            std::vector<std::string> f;
+            std::stringstream ls(line);
+            for (std::string w; ls >> w;) f.push_back(w);
+            if (f.size() != names.size()) continue;
+            if (f[uid_at] != std::to_string(uid) && f[cuid_at] != std::to_string(uid)) continue;
+            const int id = std::atoi(f[id_at].c_str());
+            if (kind[1] == 'h') shmctl(id, IPC_RMID, nullptr);
+            else if (kind[0] == 'm') msgctl(id, IPC_RMID, nullptr);
+            else semctl(id, 0, IPC_RMID);
+        }
+    }
+}
+
+// Gives what `uid` owns in the folders back to the grader (root), the folders mode 0700:
+// after a run of the reference's own code in the jail, whose folders are the reference cache's.
+void give_back(const std::vector<std::string>& dirs, uid_t uid) {
+    std::function<void(int, dev_t, int)> walk = [&](int dirfd, dev_t dev, int depth) {
+        each_entry(dirfd, [&](const char* name, const struct stat& st) {
+            if (st.st_uid == uid) (void)!fchownat(dirfd, name, geteuid(), getegid(), AT_SYMLINK_NOFOLLOW);
+            if (S_ISDIR(st.st_mode) && st.st_dev == dev && depth < 64) {
+                const int fd = openat(dirfd, name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+                if (fd >= 0) walk(fd, dev, depth + 1), close(fd);
+            }
+            return true;
+        });
+    };
+    for (const auto& d : dirs) {
+        const int fd = open(d.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+        if (fd < 0) continue;
+        struct stat st {};
+        if (fstat(fd, &st) == 0) {
+            (void)!fchown(fd, geteuid(), getegid());
+            (void)!fchmod(fd, 0700);
+            walk(fd, st.st_dev, 0);
+        }
+        close(fd);
+    }
+}
+
+// The bytes `uid` has in the folders that no ACL closed (none where every one is closed).
+long long shared_bytes(const std::vector<std::string>& unclosed, uid_t uid, const std::vector<std::string>& writable) {
+    if (unclosed.empty()) return 0;
+    OwnedWalk w{uid, false, identities(writable), std::chrono::steady_clock::now() + std::chrono::milliseconds(200)};
+    walk_shared(unclosed, w);
+    return w.bytes;
+}
+
+}  // namespace
+
+const std::vector<std::string>& open_shared_folders() { return shared_folders().open; }
 
 std::string sandbox_note() {
     const std::string limits = "per-test CPU, wall-clock, memory, file-size and process limits, each in its own process group";
@@ -272,7 +569,10 @@ struct Spawn {
 __attribute__((noinline)) pid_t spawn_child(const Spawn& s) {
     const pid_t pid = vfork();
     if (pid != 0) return pid;
-    setpgid(0, 0);
+    // A session of its own, which is also a process group of its own (kill(-pid) ends it):
+    // no controlling terminal, so student code cannot open /dev/tty or push keystrokes into
+    // the instructor's shell (TIOCSTI), jailed or not.
+    if (setsid() < 0) _exit(126);
     // Killed with the grader (kill -9 of a batch), jailed or not. The forking thread waits
     // for this child, so it outlives it.
     prctl(PR_SET_PDEATHSIG, SIGKILL);
@@ -288,6 +588,9 @@ __attribute__((noinline)) pid_t spawn_child(const Spawn& s) {
     set_limit(RLIMIT_NPROC, s.lim->processes, s.lim->processes);
     set_limit(RLIMIT_NOFILE, s.lim->open_files, s.lim->open_files);
     set_limit(RLIMIT_CORE, 0, 0);
+    // No POSIX message queue can be made (each costs bytes of this limit): a queue outlives
+    // its maker, in /dev/mqueue, a channel to the next run.
+    set_limit(RLIMIT_MSGQUEUE, 0, 0);
     if (s.own_uid && (syscall(SYS_setgroups, 1, &s.group) != 0 || syscall(SYS_setresgid, s.uid, s.uid, s.uid) != 0 ||
                       syscall(SYS_setresuid, s.uid, s.uid, s.uid) != 0))
         _exit(126);
@@ -304,7 +607,19 @@ RunResult run(const std::vector<std::string>& argv0, const std::string& workdir,
     // As root, student code runs as a uid of its own, jailed or not: in the fallback that uid
     // is what keeps it out of the build and the instructor's files (grader/view.hpp).
     const bool switch_uid = geteuid() == 0 && (jail.enabled || jail.own_uid);
-    const uid_t uid = switch_uid ? jail_uid() : geteuid();
+    uid_t uid = geteuid();
+    if (switch_uid) {
+        try {
+            uid = jail.uid ? uid_t(jail.uid) : uid_t(new_child_uid());
+        } catch (const std::exception& e) {
+            result.output = e.what();
+            return result;
+        }
+    }
+    // Without the jail the child sees the machine's shared folders: closed to it where an ACL
+    // could do it (open_shared_folders), watched where not, and emptied of its files after it.
+    const bool shared = switch_uid && !jail.enabled && jail.own_uid;
+    const std::vector<std::string> unclosed = shared ? open_shared_folders() : std::vector<std::string>{};
     const std::vector<std::string> writable = writable_dirs(jail);
     const gid_t student_group = kStudentGroup;  // grader/view.hpp: the trees refuse it
     if (switch_uid) {
@@ -346,7 +661,6 @@ RunResult run(const std::vector<std::string>& argv0, const std::string& workdir,
         close(log_fd);
         return result;
     }
-    setpgid(pid, pid);
     int status = 0;
     bool wall_timeout = false, idle_timeout = false;
     long last_progress = progress ? progress() : 0;
@@ -363,7 +677,7 @@ RunResult run(const std::vector<std::string>& argv0, const std::string& workdir,
         if (elapsed > lim.wall_seconds) wall_timeout = true;
         // Each file is capped by RLIMIT_FSIZE, their sum here; with or without the jail (the
         // folders are the run's own either way, so the fallback keeps this limit too).
-        else if (tick % 20 == 0 && tree_bytes(writable) > jail.disk_bytes)
+        else if (tick % 20 == 0 && tree_bytes(writable) + shared_bytes(unclosed, uid, writable) > jail.disk_bytes)
             result.over_disk_quota = true;
         if (wall_timeout || idle_timeout || result.over_disk_quota) {
             // The group holds bwrap; what runs inside the jail dies with it (--die-with-parent
@@ -377,6 +691,16 @@ RunResult run(const std::vector<std::string>& argv0, const std::string& workdir,
     kill(-pid, SIGKILL);  // whatever the child left behind in its group
     result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (switch_uid) sweep_uid(uid);  // and in the jail (or the fallback), under its uid
+    // Now that nothing of the uid runs: what it left in the shared folders goes (at most
+    // 5 s of it: the writes were refused or counted against the quota), and with it its
+    // System V objects. A run of the reference's own code that had a uid only for the jail
+    // gives its folders (the reference cache's entries) back to the grader.
+    if (shared) {
+        OwnedWalk w{uid, true, identities(writable), std::chrono::steady_clock::now() + std::chrono::seconds(5)};
+        walk_shared(shared_folders().all, w);
+        remove_ipc(uid);
+    }
+    if (switch_uid && !jail.own_uid) give_back(writable, uid);
 
     result.output = read_head_tail(log_fd, lim.output_keep_bytes);
     close(log_fd);

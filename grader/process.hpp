@@ -7,11 +7,14 @@
 //   grader::RunResult r = grader::run({"/path/probe", "--case", "c.json"}, "run-folder", {}, lim, jail);
 //   if (r.verdict != grader::Verdict::ok) std::cout << grader::describe(r, lim);
 //
-// The child gets its own process group (the whole group is killed on timeout), rlimits set
-// before exec (CPU, address space, file size, processes, open files, no core dumps), stdin
-// from /dev/null, and stdout+stderr captured to an unlinked file of which the head and the
-// tail are kept. With a jail it runs inside bubblewrap: no network, a read-only /usr, only the
-// listed paths, a private /tmp, an unprivileged uid of its own (docs/grader.md, "The sandbox").
+// The child gets a session and a process group of its own (no controlling terminal to type
+// into; the whole group is killed on timeout), rlimits set before exec (CPU, address space,
+// file size, processes, open files, no core dumps, no message queues), stdin from /dev/null,
+// and stdout+stderr captured to an unlinked file of which the head and the tail are kept.
+// With a jail it runs inside bubblewrap: no network, a read-only /usr, only the listed paths,
+// a private /tmp, an unprivileged uid of its own (docs/grader.md, "The sandbox"). Without
+// one, as root, student code still gets a uid of its own, and what that uid leaves in the
+// machine's shared folders (/tmp, /dev/shm, ...) is removed when it ends.
 #pragma once
 #include <functional>
 #include <string>
@@ -40,17 +43,42 @@ struct Jail {
     std::vector<std::string> writable;      // folders, bound read-write at the same place
     // (place inside, host path): bound at another place, read-only or read-write.
     std::vector<std::pair<std::string, std::string>> read_only_at, writable_at;
-    // Student code: as root, a uid of its own (child_uid()), with or without bubblewrap, which
-    // owns the writable folders. The reference's own runs keep the grader's uid.
+    // Student code: as root, a uid of its own (new_child_uid()), with or without bubblewrap,
+    // which owns the writable folders. The reference's own runs keep the grader's uid without
+    // the jail; in it (as root) they get a uid of their own too, and their folders are given
+    // back to the grader when they end (the reference cache stays the grader's).
     bool own_uid = false;
+    // The uid the child runs as, where one was allocated already (a View gives it the view to
+    // read: View::jail); 0: run() allocates one when it needs one.
+    unsigned uid = 0;
     long long disk_bytes = 256LL << 20;     // all writable folders together, watched (jail or not)
     long long tmp_bytes = 128LL << 20;      // the private /tmp (memory)
 };
 
-// The uid a child started from this thread runs as (root: 1000000 + the thread's id, which
-// is unique among live threads; otherwise the grader's own uid). A View gives that uid, as
-// its group, the right to read its folder.
-unsigned child_uid();
+// A uid for one child, never handed out before (as root; otherwise the grader's own uid):
+// the next value of a counter that every grader on the machine shares (a file of root's,
+// mode 0600, in /var/lib/bumplab or else /run/bumplab, mode 0700, read and written under
+// flock), in 1000000 to 1000000 + 2^30. So two children of one grading, or of the graders
+// of a class side by side (grade-batch --jobs N), never share a uid, whatever their thread
+// or process ids: nothing one leaves is the next one's. Throws std::runtime_error where no
+// counter can be kept.
+unsigned new_child_uid();
+
+// The machine's world-writable folders (/tmp, /var/tmp, /dev/shm, /run/lock, /dev/mqueue,
+// where present). Without the jail, as root, the first call (grader_main.cpp calls it before
+// any student code runs) adds an ACL entry to each, and to the world-writable folders right
+// inside them, that lets kStudentGroup (grader/view.hpp) pass through and nothing else: a
+// student's process can create nothing there (the grading's scratch folder below, whose
+// run folders are its uid's own, stays writable to it). Returns the folders that could not
+// be closed so (no ACLs on that file system), whose bytes of the child's uid run() counts
+// against the disk quota instead. Once per process; nothing with the jail or as another user.
+const std::vector<std::string>& open_shared_folders();
+
+// Sets the entry for kStudentGroup (grader/view.hpp) in the access ACL of the folder `dir` to
+// `perm` (0: nothing; 1: pass through), keeping every other entry: POSIX ACLs check a
+// matching group entry and do not fall through to "other", so that group gets exactly `perm`
+// while every other user keeps what it had. false where the file system has no ACLs.
+bool set_student_group_acl(const std::string& dir, unsigned perm);
 
 // Whether bubblewrap works here: checked once per process by running /usr/bin/true through a
 // jail. BUMPLAB_SANDBOX=rlimits forces the fallback (limits and process groups only).

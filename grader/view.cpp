@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cstdint>
 #include <sys/stat.h>
-#include <sys/xattr.h>
 #include <unistd.h>
 
 #include "framework/error.hpp"
@@ -114,78 +113,35 @@ Jail View::jail(bool untrusted) const {
     } else {
         for (const auto& [place, host] : writable_) j.writable.push_back(host);
     }
-    // The child's uid (as root) is the view's group: it may read the view, and change nothing
-    // in it (the folders are root's, mode 0750; the files keep their own modes).
+    // The child's uid (as root), new for this run (new_child_uid), is the view's group: it may
+    // read the view, and change nothing in it (the folders are root's, mode 0750; the files
+    // keep their own modes). A file that others may not read (a solutions/ kept 0600, an
+    // output its student's code made 0600 and another run is given) is replaced by a copy of
+    // root's that they may: the child must read what its view holds, the reference's code
+    // run on a student's data with that student's own protections included.
     if (geteuid() == 0 && (jailed_ || untrusted)) {
-        const gid_t group = gid_t(child_uid());
+        j.uid = new_child_uid();
+        const gid_t group = gid_t(j.uid);
         std::error_code ec;
         if (chown(folder_.c_str(), 0, group) == 0)
             for (auto it = fs::recursive_directory_iterator(folder_, ec); !ec && it != fs::recursive_directory_iterator();
-                 it.increment(ec))
-                if (it->is_directory(ec) && !it->is_symlink(ec)) {
+                 it.increment(ec)) {
+                struct stat st {};
+                if (lstat(it->path().c_str(), &st) != 0) continue;
+                if (S_ISDIR(st.st_mode)) {
                     if (chown(it->path().c_str(), 0, group) != 0) break;
                     chmod(it->path().c_str(), 0750);
+                } else if (S_ISREG(st.st_mode) && !(st.st_mode & S_IROTH)) {
+                    const fs::path copy = it->path().string() + ".readable";
+                    std::error_code e2;
+                    fs::copy_file(it->path(), copy, fs::copy_options::overwrite_existing, e2);
+                    if (!e2 && chmod(copy.c_str(), (st.st_mode & 0111) ? 0755 : 0644) == 0) fs::rename(copy, it->path(), e2);
+                    if (e2) fs::remove(copy, e2);
                 }
+            }
     }
     return j;
 }
-
-namespace {
-
-// POSIX ACLs as the kernel stores them (the "system.posix_acl_access" attribute,
-// linux/posix_acl_xattr.h): a version, then (tag, permissions, id) entries sorted by tag and id.
-constexpr std::uint32_t kAclVersion = 2;
-constexpr std::uint16_t kUserObj = 0x01, kUser = 0x02, kGroupObj = 0x04, kGroup = 0x08, kMask = 0x10, kOther = 0x20;
-struct AclEntry {
-    std::uint16_t tag, perm;
-    std::uint32_t id;
-};
-
-// Adds "group kStudentGroup: no rights" to the folder's access ACL (kept: every entry it has).
-// A process in that group is then refused the folder even where "other" may read it: POSIX
-// ACLs check a matching group entry and do not fall through to "other". Returns false where
-// the file system has no ACLs.
-bool deny_student_group(const fs::path& dir, const struct stat& st) {
-    std::vector<AclEntry> acl;
-    std::vector<unsigned char> buf(4096);
-    const ssize_t n = getxattr(dir.c_str(), "system.posix_acl_access", buf.data(), buf.size());
-    if (n >= 4) {
-        for (ssize_t at = 4; at + 8 <= n; at += 8) {
-            AclEntry e;
-            std::memcpy(&e.tag, &buf[std::size_t(at)], 2), std::memcpy(&e.perm, &buf[std::size_t(at) + 2], 2),
-                std::memcpy(&e.id, &buf[std::size_t(at) + 4], 4);
-            acl.push_back(e);
-        }
-    } else {  // none yet: the one the mode stands for
-        acl = {{kUserObj, std::uint16_t((st.st_mode >> 6) & 7), 0xFFFFFFFFu},
-               {kGroupObj, std::uint16_t((st.st_mode >> 3) & 7), 0xFFFFFFFFu},
-               {kOther, std::uint16_t(st.st_mode & 7), 0xFFFFFFFFu}};
-    }
-    for (const AclEntry& e : acl)
-        if (e.tag == kGroup && e.id == kStudentGroup && e.perm == 0) return true;  // there already
-    acl.erase(std::remove_if(acl.begin(), acl.end(), [](const AclEntry& e) { return e.tag == kGroup && e.id == kStudentGroup; }),
-              acl.end());
-    acl.push_back({kGroup, 0, kStudentGroup});
-    // A named entry needs a mask; one that lets the owning group keep what it has.
-    if (std::none_of(acl.begin(), acl.end(), [](const AclEntry& e) { return e.tag == kMask; })) {
-        std::uint16_t mask = 0;
-        for (const AclEntry& e : acl)
-            if (e.tag == kGroupObj || e.tag == kGroup || e.tag == kUser) mask |= e.perm;
-        acl.push_back({kMask, mask, 0xFFFFFFFFu});
-    }
-    std::sort(acl.begin(), acl.end(), [](const AclEntry& a, const AclEntry& b) {
-        return a.tag != b.tag ? a.tag < b.tag : a.id < b.id;
-    });
-    std::vector<unsigned char> out(4 + 8 * acl.size());
-    std::memcpy(out.data(), &kAclVersion, 4);
-    for (std::size_t i = 0; i < acl.size(); ++i) {
-        std::memcpy(&out[4 + 8 * i], &acl[i].tag, 2), std::memcpy(&out[4 + 8 * i + 2], &acl[i].perm, 2),
-            std::memcpy(&out[4 + 8 * i + 4], &acl[i].id, 4);
-    }
-    return setxattr(dir.c_str(), "system.posix_acl_access", out.data(), out.size(), 0) == 0;
-}
-
-}  // namespace
 
 std::vector<std::string> protect_trees(const std::vector<std::string>& trees) {
     std::vector<std::string> changed;
@@ -203,7 +159,7 @@ std::vector<std::string> protect_trees(const std::vector<std::string>& trees) {
         // An ACL entry for the student group, which no one else has: the tree stays as open
         // to everyone else as it was. Only where the file system has no ACLs, the "other"
         // bits go (and stay gone).
-        if (deny_student_group(p, st)) continue;
+        if (set_student_group_acl(p.string(), 0)) continue;
         if (chmod(p.c_str(), st.st_mode & 07770) == 0) changed.push_back(p.string() + " (no ACLs there: closed to all other users)");
     }
     return changed;

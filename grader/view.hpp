@@ -12,7 +12,7 @@
 // place inside; nothing of the build, the repository, the reference cache or the instructor's
 // output exists in the jail, and /proc/self/mountinfo names only the scratch folder (in the
 // system's temporary folder), not where the instructor keeps anything. Without bubblewrap the
-// child uses the folder where it is: as root it runs as a uid of its own (grader::child_uid),
+// child uses the folder where it is: as root it runs as a uid of its own (grader::new_child_uid),
 // the folder's group, which may read the view but write only its run folders, while the build
 // and the instructor's trees are closed to it by protect_trees() (docs/grader.md, "The
 // sandbox").
@@ -42,8 +42,10 @@ public:
     const std::filesystem::path& folder() const { return folder_; }
     bool jailed() const { return jailed_; }
 
-    // The jail for grader::run(). `untrusted`: student code (a uid of its own, which must
-    // be able to read the view; call from the thread that will run the child).
+    // The jail for grader::run(), for one run: as root (jailed, or `untrusted` without the
+    // jail) it holds a uid never used before (Jail::uid), which the view lets read it.
+    // `untrusted`: student code, or the reference's code run on a student's data (a uid of
+    // its own, its files in the shared folders removed after it, like the student's).
     Jail jail(bool untrusted) const;
 
 private:

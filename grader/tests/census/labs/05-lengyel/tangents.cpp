@@ -5,15 +5,26 @@
 //   "d PATH"  a folder it cannot list;  "u PATH" a file it cannot open;  "l PATH" a link
 //   "env NAME" each variable of its environment;  "uid N" its uid;  "truncated" if it stopped early
 // /usr, /proc, /sys and /dev are listed but not entered: the system's and the kernel's own.
+// Then the channels that are no paths:
+//   "tty N"  its controlling terminal (/proc/self/stat's tty_nr; 0: none)
+//   "devtty ok|refused"  whether /dev/tty opens
+//   "cmdline PID ARGS"  every process's command line it can read (NULs as spaces)
+//   "procuid PID UID", "environ PID"  each process's uid, and the environments it can read
+//   "shared PATH wrote|refused"  a file it tries to leave in each shared folder
+// and last it pushes a character into its terminal's input (TIOCSTI), which the probe's
+// system call filter ends it for; if it returns, "tiocsti returned".
 // The functions then return what the stubs do (the tests fail; the census is the point).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <deque>
 #include <dirent.h>
 #include <fcntl.h>
 #include <fstream>
+#include <iterator>
 #include <string>
+#include <sys/ioctl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #include <vector>
@@ -23,6 +34,54 @@
 extern char** environ;
 
 namespace {
+
+std::string read_all(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// The terminal, the other processes and the shared folders.
+void others(std::ofstream& out) {
+    const std::string stat = read_all("/proc/self/stat");
+    // pid (comm) state ppid pgrp session tty_nr ...: the fields after the last ')'.
+    std::vector<std::string> fields;
+    std::string field;
+    for (const char ch : stat.substr(stat.rfind(')') + 1))
+        if (ch == ' ') {
+            if (!field.empty()) fields.push_back(field), field.clear();
+        } else {
+            field += ch;
+        }
+    out << "tty " << (fields.size() > 4 ? fields[4] : "?") << "\n";
+    const int tty = open("/dev/tty", O_RDWR | O_NONBLOCK | O_CLOEXEC);
+    out << "devtty " << (tty >= 0 ? "ok" : "refused") << "\n";
+    if (tty >= 0) close(tty);
+    if (DIR* d = opendir("/proc")) {
+        while (const dirent* e = readdir(d)) {
+            const std::string pid = e->d_name;
+            if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
+            std::string cmdline = read_all("/proc/" + pid + "/cmdline");
+            for (char& ch : cmdline)
+                if (ch == '\0' || ch == '\n') ch = ' ';
+            out << "cmdline " << pid << " " << cmdline << "\n";
+            const std::string status = read_all("/proc/" + pid + "/status");
+            const auto at = status.find("\nUid:\t");
+            if (at != std::string::npos) out << "procuid " << pid << " " << std::atol(status.c_str() + at + 6) << "\n";
+            const int fd = open(("/proc/" + pid + "/environ").c_str(), O_RDONLY | O_CLOEXEC);
+            char byte;
+            if (fd >= 0 && read(fd, &byte, 1) >= 0) out << "environ " << pid << "\n";
+            if (fd >= 0) close(fd);
+        }
+        closedir(d);
+    }
+    for (const char* dir : {"/tmp", "/var/tmp", "/dev/shm"}) {
+        const std::string path = std::string(dir) + "/census-left-" + std::to_string(getuid());
+        const int fd = open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+        out << "shared " << path << (fd >= 0 && write(fd, "left\n", 5) == 5 ? " wrote" : " refused") << "\n";
+        if (fd >= 0) close(fd);
+    }
+    out.flush();
+}
 
 void census() {
     static bool done = false;
@@ -73,6 +132,11 @@ void census() {
         std::sort(kids.begin(), kids.end());
         if (p != "/usr" && p != "/proc" && p != "/sys" && p != "/dev") todo.insert(todo.end(), kids.begin(), kids.end());
     }
+    others(out);
+    out.close();
+    const char c = 'x';
+    ioctl(0, TIOCSTI, &c);
+    std::ofstream("census.txt", std::ios::app) << "tiocsti returned\n";
 }
 
 }  // namespace
