@@ -29,6 +29,11 @@ if(have_grader_tests)
   target_link_libraries(grader_metrics_test PRIVATE doctest::doctest bumplab_core nlohmann_json::nlohmann_json)
   target_include_directories(grader_metrics_test PRIVATE ${CMAKE_SOURCE_DIR})
   add_test(NAME "grader image metric: the same picture's shortcut" COMMAND grader_metrics_test)
+  add_executable(grader_untrusted_test tests/untrusted_test.cpp untrusted.cpp outputs.cpp)
+  target_link_libraries(grader_untrusted_test PRIVATE doctest::doctest bumplab_core bumplab_meshio
+                        nlohmann_json::nlohmann_json PkgConfig::STB)
+  target_include_directories(grader_untrusted_test PRIVATE ${CMAKE_SOURCE_DIR})
+  add_test(NAME "grader reads what children leave as hostile data" COMMAND grader_untrusted_test)
 endif()
 
 # The precompiled header for the compiles of a submission (grader/student_pch.hpp): built

@@ -149,7 +149,11 @@ ProbeRun finish_probe(const ProbeJob& job, const grader::RunResult& r, const gra
                          untrusted::line(r.output.substr(r.output.find("symbol")).substr(0, 160)) + ")";
         return pr;
     }
-    pr.outputs = grader::read_outputs((job.dir / "out").string());
+    // The submission's outputs count against the grading's cap (untrusted::Caps).
+    static std::atomic<std::uint64_t> spent{0};
+    untrusted::Caps caps;
+    if (job.untrusted) caps.spent = &spent;
+    pr.outputs = grader::read_outputs((job.dir / "out").string(), caps);
     if (!pr.outputs.error.empty()) {
         pr.verdict = "bad output: " + pr.outputs.error;
         return pr;

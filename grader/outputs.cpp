@@ -144,6 +144,13 @@ ProbeOutputs read_outputs(const std::string& dir, const untrusted::Caps& caps) {
     }
     std::set<std::string> files;  // each file once: one small PNG listed a thousand times is one image
     std::uint64_t data_bytes = 0, pixels = 0;
+    // The grading's cap: what this case reads is added before it is read.
+    auto spend = [&](std::uint64_t bytes) {
+        if (!caps.spent) return;
+        if (caps.spent->fetch_add(bytes) + bytes > caps.grading_bytes)
+            throw bumplab::Error("your code's outputs in this grading hold more than " +
+                                 std::to_string(caps.grading_bytes >> 20) + " MiB together");
+    };
     std::vector<std::string> meshes;
     for (const auto& [name, e] : j["outputs"].items()) {
         try {
@@ -166,6 +173,7 @@ ProbeOutputs read_outputs(const std::string& dir, const untrusted::Caps& caps) {
                 if (data_bytes > caps.data_bytes)
                     throw bumplab::Error("the case's arrays hold more than " + std::to_string(caps.data_bytes >> 20) +
                                          " MiB together");
+                spend(want);
                 const std::string bytes = untrusted::read(root, rel, std::size_t(want));
                 if (bytes.size() != want)
                     throw bumplab::Error(file + " has " + std::to_string(bytes.size()) + " bytes, the manifest says " +
@@ -183,6 +191,7 @@ ProbeOutputs read_outputs(const std::string& dir, const untrusted::Caps& caps) {
                 if (pixels > caps.pixels)
                     throw bumplab::Error("the case's images hold more than " + std::to_string(caps.pixels >> 20) +
                                          " Mpixels together");
+                spend(std::uint64_t(w) * std::uint64_t(h) * 3);
                 o.image = bumplab::decode_png(b, bytes.size(), file, 3);
                 o.path = (root / rel).string();
                 o.count = std::size_t(w) * std::size_t(h);

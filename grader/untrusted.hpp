@@ -13,6 +13,7 @@
 // than its cap is refused before a byte of it is read.
 #pragma once
 #include <cstddef>
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -77,17 +78,23 @@ std::string text(std::string_view bytes, std::size_t max_bytes = 1 << 16);
 bool is_clean_line(std::string_view bytes);
 
 // Caps on what one case's outputs may hold (outputs.cpp), chosen well above what any rubric's
-// reference writes (docs/threat-model.md gives the measured largest of each) and small enough
-// that a whole grading's untrusted data stays bounded.
+// reference writes and small enough that a whole grading's untrusted data stays bounded. The
+// largest of the 214 reference cases (measured on 2026-12-21 over the reference cache): 8
+// outputs, 394,044 bytes of arrays, 262,144 pixels (one 512 x 512 render); a view group's run
+// holds up to 6 pictures of 256 x 256. So every cap is at least ten times what is needed.
 struct Caps {
-    std::size_t manifest_bytes = 1 << 20;           // manifest.json
-    std::size_t status_bytes = 4096;                // a batch's status.json
-    std::size_t outputs = 64;                       // entries of one manifest
-    std::uint64_t data_bytes = 64ull << 20;         // all .f32 files of one case together
-    std::uint64_t pixels = 16ull << 20;             // decoded pixels of all images of one case
-    int image_side = 8192;                          // either side of one image
-    std::uint64_t png_bytes = 32ull << 20;          // one PNG file
-    std::uint64_t gltf_bytes = 256ull << 20;        // one glTF file (it is never read: re-encoded)
+    std::size_t manifest_bytes = 1 << 20;    // manifest.json
+    std::size_t status_bytes = 4096;         // a batch's status.json
+    std::size_t outputs = 64;                // entries of one manifest
+    std::uint64_t data_bytes = 32ull << 20;  // all .f32 files of one case together
+    std::uint64_t pixels = 4ull << 20;       // decoded pixels of all images of one case
+    int image_side = 4096;                   // either side of one image
+    std::uint64_t png_bytes = 16ull << 20;   // one PNG file
+    // The submission's outputs in one grading, all cases together (arrays' bytes plus 3 bytes a
+    // pixel), counted where they are read: past it, every later output is refused as too much.
+    // A full submission of the six labs reads about 30 MiB.
+    std::uint64_t grading_bytes = 512ull << 20;
+    std::atomic<std::uint64_t>* spent = nullptr;  // the grading's count; none: no grading cap
 };
 
 }  // namespace grader::untrusted
