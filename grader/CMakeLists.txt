@@ -164,6 +164,12 @@ add_test(NAME "grader batch: kill -9 twice and resume"
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_batch.py --build ${CMAKE_BINARY_DIR} resume)
 add_test(NAME "grader batch: shards merged"
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_batch.py --build ${CMAKE_BINARY_DIR} shards)
+# The same class of three corpus entries graded with bubblewrap and without it
+# (BUMPLAB_SANDBOX=rlimits, as root): the same summary.csv (tests/test_batch.py fallback).
+add_test(NAME "grader batch: a class graded without bubblewrap as with it"
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_batch.py --build ${CMAKE_BINARY_DIR} fallback)
+set_tests_properties("grader batch: a class graded without bubblewrap as with it" PROPERTIES
+  SKIP_RETURN_CODE 77 TIMEOUT 300 COST 60)
 # COST: ctest -j starts the costliest tests first (a fresh clone has no timings of its own
 # yet), so that these and the kit's, the sanitized tree's and Gradescope's tests run beside
 # the many short ones instead of after them.

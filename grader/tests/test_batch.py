@@ -8,6 +8,12 @@
   test_batch.py --build BUILD shards    --shard 0/3, 1/3, 2/3 into three folders, merged:
                                         the merge equals A; differing overlaps are refused
 
+  test_batch.py --build BUILD fallback  a class of three corpus entries (00-solutions, and
+                                        01-negative-y-face-flipped and 01-shader-no-expand, the
+                                        last as a .zip) graded with bubblewrap and again with
+                                        BUMPLAB_SANDBOX=rlimits (as root; skipped otherwise):
+                                        the same summary.csv, byte for byte
+
 `class` is the ctest fixture the other two need (BUILD/grader/batch-test/ holds its files).
 The class: copies of solutions/01-normalization-cubemap with deliberate differences (the
 shipped stubs, a flipped cube map face from the corpus, a compile error, an empty folder, a
@@ -19,6 +25,7 @@ import json
 import os
 import shutil
 import signal
+import struct
 import subprocess
 import sys
 import tarfile
@@ -31,7 +38,7 @@ BATCH = os.path.join(ROOT, "grader", "batch.py")
 N = 18  # the special entries below, the rest plain copies: enough to kill a run twice midway
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.dont_write_bytecode = True
-from run_corpus import entry_files  # noqa: E402  the corpus's entries, patches applied
+from run_corpus import entry_files, stage  # noqa: E402  the corpus's entries, patches applied
 
 
 def fail(msg):
@@ -263,14 +270,98 @@ def test_shards(build, here):
     print("shards: 0/3, 1/3, 2/3 merged equal the unsharded run; a differing overlap is refused")
 
 
+FALLBACK_CLASS = {"a-solutions": "00-solutions", "b-face-flipped": "01-negative-y-face-flipped",
+                  "c-shader-no-expand": "01-shader-no-expand"}
+STUDENT_GROUP = 999999  # grader/view.hpp, kStudentGroup
+
+
+def student_group_acl(path):
+    """The permissions the folder's ACL gives the fallback's student group, or None."""
+    try:
+        raw = os.getxattr(path, "system.posix_acl_access")
+    except OSError:
+        return None
+    for i in range((len(raw) - 4) // 8):
+        tag, perm, gid = struct.unpack_from("<HHI", raw, 4 + 8 * i)
+        if tag == 0x08 and gid == STUDENT_GROUP:
+            return perm
+    return None
+
+
+def test_fallback(build, here):
+    """grade-batch without bubblewrap once graded every student 0 ("compile error ...
+    Permission denied": its graders' TMPDIR lay in the output folder, which the fallback
+    closes to student code). Now the same class gets the same results both ways."""
+    if os.geteuid() != 0:
+        print("bumplab-skip: the fallback gives student code a uid of its own only as root")
+        return 77
+    shutil.rmtree(here, ignore_errors=True)
+    class_dir = os.path.join(here, "class")
+    for sid, entry in FALLBACK_CLASS.items():
+        stage(entry, {"labs": ["01"]}, os.path.join(class_dir, sid))
+    # One as an archive, so that the unpacking runs as a student's process too.
+    zipped = os.path.join(class_dir, "c-shader-no-expand")
+    with zipfile.ZipFile(zipped + ".zip", "w") as z:
+        for folder, _, names in os.walk(zipped):
+            for name in names:
+                full = os.path.join(folder, name)
+                z.write(full, os.path.relpath(full, zipped))
+    shutil.rmtree(zipped)
+    ids = sorted(FALLBACK_CLASS)
+    jail = subprocess.run([os.path.join(build, "bin", "bumplab_grader"), "--config",
+                           os.path.join(build, "grader", "config.json"), "sandbox"],
+                          capture_output=True, env={k: v for k, v in os.environ.items() if k != "BUMPLAB_SANDBOX"})
+    modes = (["jail"] if jail.returncode == 0 else []) + ["fallback"]
+    summaries = {}
+    for mode in modes:
+        out = os.path.join(here, mode)
+        env = {k: v for k, v in os.environ.items() if k != "BUMPLAB_SANDBOX"}
+        if mode == "fallback":
+            env["BUMPLAB_SANDBOX"] = "rlimits"
+        start = time.monotonic()
+        r = subprocess.run(batch(build, "grade", class_dir, "--out", out, "--labs", "01", "--jobs", "2"),
+                           capture_output=True, text=True, timeout=600, env=env)
+        print(f"{mode}: grade-batch exit {r.returncode}, {time.monotonic() - start:.1f} s")
+        if r.returncode != 0:
+            fail(f"{mode}: grade-batch exited with {r.returncode}:\n{r.stderr}")
+        check_clean(out, ids)
+        summaries[mode] = read(os.path.join(out, "summary.csv"), "r")
+        totals = {line.split(",")[0]: line.split(",") for line in summaries[mode].splitlines()[1:]
+                  if line.split(",")[1] == "total"}
+        for sid in ids:
+            score, max_score, status = float(totals[sid][4]), float(totals[sid][5]), totals[sid][6]
+            full = FALLBACK_CLASS[sid] == "00-solutions"
+            if status != "graded" or max_score == 0 or (score == max_score) != full:
+                log = read(os.path.join(out, "students", sid, "grader.log"), "r")
+                fail(f"{mode}: {sid} ({FALLBACK_CLASS[sid]}): {score} / {max_score} ({status}), expected "
+                     f"{'full marks' if full else 'less'}:\n{log[-3000:]}")
+        print(f"{mode}: " + ", ".join(f"{sid} {totals[sid][4]} / {totals[sid][5]}" for sid in ids))
+        if mode == "fallback":
+            # Closed before the first grading: the whole class, and every student's results.
+            for folder in (class_dir, out):
+                if student_group_acl(folder) != 0:
+                    fail(f"{folder} is not closed to the student group (ACL: {student_group_acl(folder)})")
+    if "jail" in summaries and summaries["jail"] != summaries["fallback"]:
+        fail("the fallback's summary.csv differs from the jail's:\n--- jail\n%s--- fallback\n%s" %
+             (summaries["jail"], summaries["fallback"]))
+    print("fallback: the same summary.csv as with bubblewrap" if "jail" in summaries else
+          "fallback: graded as expected (bubblewrap does not run here: nothing to compare with)")
+    shutil.rmtree(here, ignore_errors=True)
+    return 0
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--build", required=True)
-    ap.add_argument("what", choices=["class", "resume", "shards"])
+    ap.add_argument("what", choices=["class", "resume", "shards", "fallback"])
     args = ap.parse_args()
     build = os.path.abspath(args.build)
     here = os.path.join(build, "grader", "batch-test")
     start = time.monotonic()
+    if args.what == "fallback":
+        rc = test_fallback(build, os.path.join(build, "grader", "batch-fallback-test"))
+        print(f"{args.what}: {time.monotonic() - start:.1f} s")
+        sys.exit(rc)
     if args.what != "class" and not os.path.exists(os.path.join(here, "ids.json")):
         fail("run the 'class' step first (the ctest fixture does)")
     {"class": test_class, "resume": test_resume, "shards": test_shards}[args.what](build, here)
