@@ -10,7 +10,13 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fcntl.h>
+#include <fstream>
+#include <set>
+#include <sstream>
 #include <string>
+#include <sys/shm.h>
+#include <sys/stat.h>
 #include <thread>
 #include <unistd.h>
 
@@ -38,6 +44,24 @@ int child(const std::string& what) {
         return 0;
     }
     if (what == "exit-3") return 3;
+    if (what == "identity") {
+        // Who it is, which session and terminal it has, and what it leaves behind: a file in
+        // each shared folder and a System V shared memory segment.
+        std::ifstream in("/proc/self/stat");
+        std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        std::istringstream fields(stat.substr(stat.rfind(')') + 2));
+        std::string state, ppid, pgrp, session, tty;
+        fields >> state >> ppid >> pgrp >> session >> tty;
+        std::printf("uid %u pid %d session %s tty %s\n", getuid(), getpid(), session.c_str(), tty.c_str());
+        for (const char* dir : {"/tmp", "/var/tmp", "/dev/shm"}) {
+            const std::string path = std::string(dir) + "/bumplab-process-test-left-" + std::to_string(getuid());
+            const int fd = open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
+            std::printf("file %s %s\n", path.c_str(), fd >= 0 ? "wrote" : "refused");
+            if (fd >= 0) close(fd);
+        }
+        std::printf("shm %d\n", shmget(IPC_PRIVATE, 4096, IPC_CREAT | 0600));
+        return 0;
+    }
     if (what == "environment") {
         for (char** e = ::environ; *e; ++e) std::printf("%s\n", *e);
         return 0;
@@ -127,6 +151,77 @@ TEST_CASE("after a jailed fork bomb nothing of it is left, and the next run on t
         const auto next = run_child("ok", lim, true, dir);
         CHECK_MESSAGE(next.verdict == grader::Verdict::ok, grader::describe(next, lim) << ": " << next.output);
     }
+}
+
+// "uid U pid P session S tty T", "file PATH wrote|refused", "shm ID" -> their values.
+struct Identity {
+    unsigned uid = 0;
+    std::string pid, session, tty;
+    std::vector<std::string> files;
+    int shm = -1;
+};
+
+Identity identity(const std::string& output) {
+    Identity id;
+    std::istringstream in(output);
+    for (std::string line; std::getline(in, line);) {
+        std::istringstream l(line);
+        std::string kind, a, b;
+        l >> kind;
+        if (kind == "uid") l >> id.uid >> a >> id.pid >> a >> id.session >> a >> id.tty;
+        else if (kind == "file" && (l >> a >> b) && b == "wrote") id.files.push_back(a);
+        else if (kind == "shm") l >> id.shm;
+    }
+    return id;
+}
+
+// A child has no terminal and a session of its own (TIOCSTI into the instructor's shell); as
+// root each gets a uid never used before (not one derived from a thread id, which a later run
+// met), and nothing it leaves in the shared folders, or as System V objects, outlives it.
+TEST_CASE("a child has a session of its own; as root a new uid each time, and nothing left in shared folders") {
+    Folder dir;
+    chmod(dir.path.c_str(), 0711);
+    // A copy of this executable where a student's uid may run it (the build may be closed to
+    // student code: grader::protect_trees).
+    const std::string copy = dir.path + "/child";
+    fs::copy_file(self, copy);
+    chmod(copy.c_str(), 0755);
+    std::set<unsigned> uids;
+    for (bool jailed : {false, grader::jail_works()})
+        for (int round = 0; round < 2; ++round) {
+            CAPTURE(jailed);
+            grader::Jail jail;
+            jail.enabled = jailed;
+            jail.own_uid = true;
+            jail.read_only = {copy};
+            const fs::path run_dir = dir.path + "/run-" + std::to_string(uids.size());
+            fs::create_directories(run_dir);
+            jail.writable = {run_dir.string()};
+            const auto r = grader::run({copy, "--child", "identity"}, run_dir.string(), {}, grader::Limits{}, jail);
+            REQUIRE_MESSAGE(r.verdict == grader::Verdict::ok, grader::describe(r, grader::Limits{}) << ": " << r.output);
+            const Identity id = identity(r.output);
+            CAPTURE(r.output);
+            // In the jail, bubblewrap's init (pid 1 there) leads the session it made for it.
+            CHECK(id.session == (jailed ? "1" : id.pid));
+            CHECK(id.tty == "0");
+            if (geteuid() != 0) continue;
+            CHECK(id.uid >= 1000000u);
+            CHECK(uids.insert(id.uid).second);  // never the same twice
+            for (const auto& f : id.files) CHECK_MESSAGE(!fs::exists(f), f << " is left after the run");
+            if (!jailed && id.shm >= 0) {  // the jail has an IPC namespace of its own
+                std::ifstream in("/proc/sysvipc/shm");
+                std::string line;
+                bool left = false;
+                while (std::getline(in, line)) {
+                    std::istringstream l(line);
+                    std::string key;
+                    int shmid = -1;
+                    l >> key >> shmid;
+                    left = left || shmid == id.shm;
+                }
+                CHECK_MESSAGE(!left, "shared memory segment " << id.shm << " is left after the run");
+            }
+        }
 }
 
 int main(int argc, char** argv) {
