@@ -341,9 +341,10 @@ struct OwnedWalk {
     bool late() const { return std::chrono::steady_clock::now() > deadline; }
 };
 
-// Calls f(name, stat) for each entry of the folder open as `dirfd`.
+// Calls f(name, stat) for each entry of the folder open as `dirfd`; with `folders_only`, for
+// its folders only (and entries of unknown type), which saves a stat per file.
 template <class F>
-void each_entry(int dirfd, F&& f) {
+void each_entry(int dirfd, F&& f, bool folders_only = false) {
     const int fd = openat(dirfd, ".", O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (fd < 0) return;
     DIR* d = fdopendir(fd);
@@ -353,6 +354,7 @@ void each_entry(int dirfd, F&& f) {
     }
     while (const dirent* e = readdir(d)) {
         if (std::strcmp(e->d_name, ".") == 0 || std::strcmp(e->d_name, "..") == 0) continue;
+        if (folders_only && e->d_type != DT_DIR && e->d_type != DT_UNKNOWN) continue;
         struct stat st {};
         if (fstatat(dirfd, e->d_name, &st, AT_SYMLINK_NOFOLLOW) != 0) continue;
         if (!f(e->d_name, st)) break;
@@ -375,7 +377,10 @@ void empty_folder(int dirfd, dev_t dev, OwnedWalk& w, int depth) {
     });
 }
 
-void walk_owned(int dirfd, dev_t dev, OwnedWalk& w, int depth) {
+// `writable`: whether others may write the folder open as `dirfd`. In one they may not, the
+// uid can have made nothing (an entry is made, linked or renamed only where one may write), so
+// only its folders are looked at, for the writable ones below: most of a /tmp is files.
+void walk_owned(int dirfd, dev_t dev, bool writable, OwnedWalk& w, int depth) {
     each_entry(dirfd, [&](const char* name, const struct stat& st) {
         if (std::find(w.skip.begin(), w.skip.end(), std::make_pair(st.st_dev, st.st_ino)) != w.skip.end()) return true;
         const bool owned = st.st_uid == w.uid;
@@ -392,10 +397,10 @@ void walk_owned(int dirfd, dev_t dev, OwnedWalk& w, int depth) {
         } else if (S_ISDIR(st.st_mode) && st.st_dev == dev && depth < 32 && (owned || (st.st_mode & S_IXOTH))) {
             // A folder every user may pass through may hold one the uid could write.
             const int fd = openat(dirfd, name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
-            if (fd >= 0) walk_owned(fd, dev, w, depth + 1), close(fd);
+            if (fd >= 0) walk_owned(fd, dev, owned || (st.st_mode & S_IWOTH), w, depth + 1), close(fd);
         }
         return !w.late();
-    });
+    }, !writable);
 }
 
 void walk_shared(const std::vector<std::string>& roots, OwnedWalk& w) {
@@ -403,7 +408,7 @@ void walk_shared(const std::vector<std::string>& roots, OwnedWalk& w) {
         const int fd = open(root.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
         struct stat st {};
         if (fd < 0) continue;
-        if (fstat(fd, &st) == 0) walk_owned(fd, st.st_dev, w, 0);
+        if (fstat(fd, &st) == 0) walk_owned(fd, st.st_dev, true, w, 0);
         close(fd);
     }
 }
