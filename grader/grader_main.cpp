@@ -239,6 +239,7 @@ int main(int argc, char** argv) {
             r.title = "bumplab: grading failed";
             grader::TestResult t;
             t.name = "grader", t.lab = "grader", t.verdict = std::string("the grader could not run: ") + e.what();
+            t.visibility = "visible";  // the student must see why there is no score
             r.tests.push_back(t);
             const fs::path results = fs::path(opt.out) / "results.json";
             try {
