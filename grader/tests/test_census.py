@@ -120,12 +120,25 @@ class Watcher(threading.Thread):
     folder and the SHA-256 of that library (read through /proc/PID/map_files, as root); for
     each grader, its controlling terminal."""
 
-    def __init__(self):
+    def __init__(self, batch_pid):
         super().__init__(daemon=True)
-        self.stop, self.probes, self.grader_ttys, self.errors = threading.Event(), {}, set(), []
+        self.batch_pid = batch_pid  # only its descendants: other gradings may run beside this one
+        self.stop, self.probes, self.grader_ttys = threading.Event(), {}, set()
+
+    def ours(self, pid):
+        for _ in range(64):
+            if pid == self.batch_pid:
+                return True
+            if pid <= 1:
+                return False
+            with open(f"/proc/{pid}/stat") as f:
+                pid = int(f.read().rsplit(")", 1)[1].split()[1])
+        return False
 
     def look(self, pid):
         exe = os.readlink(f"/proc/{pid}/exe")
+        if os.path.basename(exe) not in ("bumplab_grader", "probe") or not self.ours(pid):
+            return
         if os.path.basename(exe) == "bumplab_grader":
             with open(f"/proc/{pid}/stat") as f:
                 fields = f.read().rsplit(")", 1)[1].split()
@@ -176,7 +189,7 @@ def grade_class(build, cfg, class_dir, out, labs, env):
                               "--jobs", "1"], stdin=slave, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                              env=env, text=True, start_new_session=True,
                              preexec_fn=lambda: fcntl.ioctl(0, termios.TIOCSCTTY, 0))
-        watcher = Watcher()
+        watcher = Watcher(p.pid)
         watcher.start()
         stdout, stderr = p.communicate(timeout=600)
         watcher.stop.set()
@@ -240,6 +253,9 @@ def check_channels(a, uid, other, out, class_dir, watcher):
 def check_reference(a, config, work, cache, watcher):
     """The reference's code run on a student's data ran with the student's protections, and
     the reference cache is the grader's."""
+    if os.geteuid() != 0:
+        print("reference: not root: every child runs as the grader's own uid (65534 in the jail's user namespace)")
+        return
     solution = sha256(os.path.join(config["solution_lib_dir"], "liblab01_code.so"))
     runs = os.path.realpath(os.path.join(work, "runs"))
     by_reference = [p for p in watcher.probes.values() if p["sha256"] == solution]
