@@ -147,7 +147,9 @@ Stage stage_and_compile(const Config& cfg, const std::vector<LabInfo>& labs, con
 struct ProbeRun {
     bool ok = false;
     std::string verdict, log;
-    grader::ProbeOutputs outputs;
+    // Shared, never copied: a run's outputs are read once (and counted once against the
+    // grading's cap, untrusted::Caps), however many tests and maps hold the run.
+    std::shared_ptr<const grader::ProbeOutputs> outputs = std::make_shared<const grader::ProbeOutputs>();
     fs::path dir;
     // An output read from a file of another name: a test's "render" from a run of several
     // views is that run's "render-K" (grader/grading_grade.cpp). Output -> file stem.
@@ -416,10 +418,11 @@ struct Reference {
             ProbeRun pr;
             const std::string folder = shipped_folder(index, lab, t);
             pr.dir = shipped / lab.folder / folder;
-            pr.outputs = folder.empty() ? grader::ProbeOutputs{{}, "grader/reference/index.json has no entry for this test's case", ""}
-                                        : grader::read_outputs((pr.dir / "out").string());
-            pr.ok = pr.outputs.error.empty();
-            pr.verdict = pr.ok ? "" : "the shipped reference data is missing or broken: " + pr.outputs.error +
+            pr.outputs = std::make_shared<const grader::ProbeOutputs>(
+                folder.empty() ? grader::ProbeOutputs{{}, "grader/reference/index.json has no entry for this test's case", ""}
+                               : grader::read_outputs((pr.dir / "out").string()));
+            pr.ok = pr.outputs->error.empty();
+            pr.verdict = pr.ok ? "" : "the shipped reference data is missing or broken: " + pr.outputs->error +
                                            " (regenerate it with ./bumplab reference)";
             return pr;
         }
@@ -427,8 +430,8 @@ struct Reference {
         auto cached = [&](ProbeRun& pr) {
             if (!fs::exists(dir / "out" / "manifest.json")) return false;
             pr.dir = dir;
-            pr.outputs = grader::read_outputs((dir / "out").string());
-            pr.ok = pr.outputs.error.empty();
+            pr.outputs = std::make_shared<const grader::ProbeOutputs>(grader::read_outputs((dir / "out").string()));
+            pr.ok = pr.outputs->error.empty();
             return pr.ok;
         };
         ProbeRun pr;
@@ -454,8 +457,8 @@ struct Reference {
         put_in_place(tmp, dir);
         if (fd >= 0) ::close(fd);
         pr.dir = dir;
-        pr.outputs = grader::read_outputs((dir / "out").string());
-        pr.ok = pr.outputs.error.empty();
+        pr.outputs = std::make_shared<const grader::ProbeOutputs>(grader::read_outputs((dir / "out").string()));
+        pr.ok = pr.outputs->error.empty();
         return pr;
     }
 };

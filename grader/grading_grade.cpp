@@ -176,11 +176,11 @@ grader::Report grade(const Config& cfg, const Options& opt) {
                 const bool theirs = from.at("from") == "reference";
                 auto& runs = theirs ? reference_runs : student_runs;
                 auto it = runs.find(test);
-                if (it == runs.end() || !it->second.ok || !it->second.outputs.items.count(output)) {
+                if (it == runs.end() || !it->second.ok || !it->second.outputs->items.count(output)) {
                     missing = "it needs the output '" + output + "' of \"" + test + "\", which is missing";
                     break;
                 }
-                const grader::Output& o = it->second.outputs.items.at(output);
+                const grader::Output& o = it->second.outputs->items.at(output);
                 const auto renamed = it->second.renamed.find(output);
                 const std::string file = renamed == it->second.renamed.end() ? output : renamed->second;
                 if (theirs) {
@@ -220,9 +220,9 @@ grader::Report grade(const Config& cfg, const Options& opt) {
                     const auto it = reference_runs.find(from.at("test"));
                     const std::string output = from.at("output");
                     if (from.at("from") != "submission" || it == reference_runs.end() || !it->second.ok ||
-                        !it->second.outputs.items.count(output) || it->second.renamed.count(output))
+                        !it->second.outputs->items.count(output) || it->second.renamed.count(output))
                         return std::nullopt;
-                    theirs[name] = (it->second.dir / "out" / (output + "." + it->second.outputs.items.at(output).type)).string();
+                    theirs[name] = (it->second.dir / "out" / (output + "." + it->second.outputs->items.at(output).type)).string();
                 }
             }
             // The values, not the files' bytes: the submission's are re-encoded (gather).
@@ -231,9 +231,9 @@ grader::Report grade(const Config& cfg, const Options& opt) {
                 const std::string output = from.at("output");
                 const auto mine = student_runs.find(from.at("test"));
                 const auto ref_run = reference_runs.find(from.at("test"));
-                if (!inputs.count(name) || mine == student_runs.end() || !mine->second.outputs.items.count(output) ||
+                if (!inputs.count(name) || mine == student_runs.end() || !mine->second.outputs->items.count(output) ||
                     mine->second.renamed.count(output) ||
-                    !grader::same_values(mine->second.outputs.items.at(output), ref_run->second.outputs.items.at(output)))
+                    !grader::same_values(mine->second.outputs->items.at(output), ref_run->second.outputs->items.at(output)))
                     return std::nullopt;
             }
             return theirs;
@@ -367,10 +367,12 @@ grader::Report grade(const Config& cfg, const Options& opt) {
                 // that each test gets its own verdict and log, as if there were no groups.
                 const ProbeRun shared = run_once(first_job(t, inputs));
                 const std::string name = "render-" + std::to_string(member->second.view);
-                if (shared.ok && shared.outputs.items.count(name)) {
+                if (shared.ok && shared.outputs->items.count(name)) {
                     student.ok = true, student.dir = shared.dir, student.log = shared.log;
-                    student.outputs.renderer = shared.outputs.renderer;
-                    student.outputs.items = {{"render", shared.outputs.items.at(name)}};  // this view's only
+                    grader::ProbeOutputs view;  // this view's picture only
+                    view.renderer = shared.outputs->renderer;
+                    view.items = {{"render", shared.outputs->items.at(name)}};
+                    student.outputs = std::make_shared<const grader::ProbeOutputs>(std::move(view));
                     student.renamed = {{"render", name}};
                 } else {
                     student = run_once(student_job(t, inputs));
@@ -386,22 +388,22 @@ grader::Report grade(const Config& cfg, const Options& opt) {
             }
             const json& cmp = t.spec.at("compare");
             const std::string output = cmp.at("output");
-            const auto s_it = student.outputs.items.find(output);
-            const auto r_it = reference.outputs.items.find(output);
-            if (r_it == reference.outputs.items.end()) {
+            const auto s_it = student.outputs->items.find(output);
+            const auto r_it = reference.outputs->items.find(output);
+            if (r_it == reference.outputs->items.end()) {
                 r.verdict = "grader error";
                 r.log = "the reference wrote no output '" + output + "'";
                 return r;
             }
-            if (s_it == student.outputs.items.end()) {
+            if (s_it == student.outputs->items.end()) {
                 r.verdict = "bad output: no '" + output + "' was written";
                 return r;
             }
             const grader::Output* groups = nullptr;
-            if (cmp.contains("groups") && reference.outputs.items.count(cmp.at("groups")))
-                groups = &reference.outputs.items.at(cmp.at("groups"));
+            if (cmp.contains("groups") && reference.outputs->items.count(cmp.at("groups")))
+                groups = &reference.outputs->items.at(cmp.at("groups"));
             const grader::Comparison c = grader::compare(cmp, s_it->second, r_it->second, groups,
-                                                         {&student.outputs.items, &reference.outputs.items});
+                                                         {&student.outputs->items, &reference.outputs->items});
             r.metrics = c.metrics;
             r.diagnostics = c.diagnostics;
             r.passed = c.passed;
@@ -411,8 +413,8 @@ grader::Report grade(const Config& cfg, const Options& opt) {
             r.score = c.passed ? t.points : partial ? std::floor(t.points * c.fraction * 100) / 100 : 0.0;
             r.verdict = c.passed ? "passed" : "failed";
             if (s_it->second.type == "png") {
-                r.renderer_student = student.outputs.renderer;
-                r.renderer_reference = reference.outputs.renderer;
+                r.renderer_student = student.outputs->renderer;
+                r.renderer_reference = reference.outputs->renderer;
                 const std::string base = "images/" + slug(lab.folder) + "--" + slug(t.name);
                 // The reference's picture is the reference's PNG as its probe wrote it (the
                 // reference's code, or the shipped data), and so is the submission's when it is
@@ -552,8 +554,8 @@ grader::Report grade(const Config& cfg, const Options& opt) {
                             const std::string& output) -> const grader::Output* {
             const auto run = runs.find(test);
             if (run == runs.end() || !run->second.ok) return nullptr;
-            const auto o = run->second.outputs.items.find(output);
-            return o == run->second.outputs.items.end() ? nullptr : &o->second;
+            const auto o = run->second.outputs->items.find(output);
+            return o == run->second.outputs->items.end() ? nullptr : &o->second;
         };
         auto passed = [&](const std::string& name) {
             for (std::size_t k = 0; k < tests.size(); ++k)
@@ -719,11 +721,11 @@ int calibrate(const Config& cfg) {
             const std::string sol = cfg.source_dir + "/solutions/" + lab.folder;
             ProbeRun base = run_probe(cfg, lab, t.spec.at("case"), sol, {cfg.solution_lib_dir}, {}, work / "base");
             if (!base.ok) throw bumplab::Error(t.name + ": " + base.verdict + "\n" + base.log);
-            const grader::Output& b = base.outputs.items.at(cmp.at("output"));
+            const grader::Output& b = base.outputs->items.at(cmp.at("output"));
             for (const auto& [name, env] : variants) {
                 ProbeRun v = run_probe(cfg, lab, t.spec.at("case"), sol, {cfg.solution_lib_dir}, {}, work / "variant", env);
                 if (!v.ok) throw bumplab::Error(t.name + " (" + name + "): " + v.verdict);
-                const grader::Output& o = v.outputs.items.at(cmp.at("output"));
+                const grader::Output& o = v.outputs->items.at(cmp.at("output"));
                 const int tol = cmp.value("pixel_tolerance", 8);
                 const bumplab::ImageDiff exact = bumplab::compare_images(o.image, b.image, 0);
                 // The test's own metric decides, as it would for a student's render.

@@ -153,9 +153,9 @@ ProbeRun finish_probe(const ProbeJob& job, const grader::RunResult& r, const gra
     static std::atomic<std::uint64_t> spent{0};
     untrusted::Caps caps;
     if (job.untrusted) caps.spent = &spent;
-    pr.outputs = grader::read_outputs((job.dir / "out").string(), caps);
-    if (!pr.outputs.error.empty()) {
-        pr.verdict = "bad output: " + pr.outputs.error;
+    pr.outputs = std::make_shared<const grader::ProbeOutputs>(grader::read_outputs((job.dir / "out").string(), caps));
+    if (!pr.outputs->error.empty()) {
+        pr.verdict = "bad output: " + pr.outputs->error;
         return pr;
     }
     pr.ok = true;

@@ -92,8 +92,9 @@ struct Caps {
     std::uint64_t png_bytes = 16ull << 20;   // one PNG file
     // The submission's outputs in one grading, all cases together (arrays' bytes plus 3 bytes a
     // pixel), counted where they are read: past it, every later output is refused as too much.
-    // A full submission of the six labs reads about 30 MiB.
-    std::uint64_t grading_bytes = 512ull << 20;
+    // A full submission reads less than the 214 cases of the reference cache hold together (44
+    // MiB: arrays and pictures, measured on 2026-12-21).
+    std::uint64_t grading_bytes = 256ull << 20;
     std::atomic<std::uint64_t>* spent = nullptr;  // the grading's count; none: no grading cap
 };
 

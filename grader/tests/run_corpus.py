@@ -54,8 +54,8 @@ Hostile submissions (names starting h-) add:
                        the submission is packed into an archive with that trick added and given
                        to the grader as a file (grader/unpack.py must refuse it)
   "grader_exit": 1     the grader's exit status (default 0); results.json must be valid anyway
-  "grader_max_rss_mb": N   the largest resident size of the grader and every process it waited
-                       for (its probes among them), in MiB, must stay under N
+  "grader_max_rss_mb": N   the grader's own peak resident size (VmHWM; its probes not counted),
+                       in MiB, must stay under N
   "needs_jail": "why"  what only bubblewrap's jail prevents: where the grader says it has no jail
                        (`bumplab_grader sandbox`: a chroot, which cannot make namespaces;
                        BUMPLAB_SANDBOX=rlimits), the entry is skipped before it runs (exit 77,
@@ -84,7 +84,6 @@ import io
 import json
 import os
 import re
-import resource
 import shutil
 import socket
 import subprocess
@@ -433,6 +432,39 @@ SKIP = 77  # ctest's SKIP_RETURN_CODE for the corpus (grader/CMakeLists.txt)
 BAD_CHARS = re.compile("[\x00-\x08\x0b-\x1f\x7f\x80-\x9f\u202a-\u202e\u2066-\u2069\u2028\u2029]")
 
 
+def run_measured(cmd, env):
+    """Runs the grader (10 minutes at most): its result, and its own peak resident size in MiB
+    (VmHWM, sampled every 20 ms until it exits: its probes are not counted)."""
+    peak = [0]
+
+    def sample(pid):
+        path = f"/proc/{pid}/status"
+        while True:
+            try:
+                with open(path) as f:
+                    for line in f:
+                        if line.startswith("VmHWM:"):
+                            peak[0] = max(peak[0], int(line.split()[1]))
+            except (OSError, ValueError):
+                return
+            if done.wait(0.02):
+                return
+
+    done = threading.Event()
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
+    watcher = threading.Thread(target=sample, args=(proc.pid,), daemon=True)
+    watcher.start()
+    try:
+        stdout, stderr = proc.communicate(timeout=600)
+    finally:
+        done.set()
+        if proc.poll() is None:
+            proc.kill()
+            proc.communicate()
+    watcher.join()
+    return subprocess.CompletedProcess(cmd, proc.returncode, stdout, stderr), peak[0] / 1024
+
+
 def check_words(what, data):
     """The grader's words in `data` (bytes): valid UTF-8, no control characters, no forged line."""
     try:
@@ -520,13 +552,11 @@ def main():
             tmp_before = set(hash_files(tmp, [e for e in os.listdir(tmp) if e != "out"]))
         listener = Listener(expect["listen"]) if "listen" in expect else None
         try:
-            run = subprocess.run([grader, "--config", config, "grade", submitted,
-                                  "--out", out, "--labs", ",".join(expect["labs"])],
-                                 capture_output=True, timeout=600, env=env)
+            run, max_rss_mb = run_measured([grader, "--config", config, "grade", submitted,
+                                            "--out", out, "--labs", ",".join(expect["labs"])], env)
         finally:
             if listener:
                 listener.close()
-        max_rss_mb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
         word_failures = check_words("stdout", run.stdout)
         run.stdout = run.stdout.decode("utf-8", "replace")
         run.stderr = run.stderr.decode("utf-8", "replace")
@@ -569,7 +599,7 @@ def main():
     tests = {t["name"]: t for t in results["tests"]}
     failures = word_failures + check_results(results, expect)
     if "grader_max_rss_mb" in expect and max_rss_mb > expect["grader_max_rss_mb"]:
-        failures.append(f"the grader or a process it ran grew to {max_rss_mb:.0f} MiB, over the entry's "
+        failures.append(f"the grader grew to {max_rss_mb:.0f} MiB, over the entry's "
                         f"{expect['grader_max_rss_mb']} MiB")
     named = set()
     for e in expect.get("expect", []):

@@ -138,6 +138,19 @@ TEST_CASE("the manifest: one file listed twice, too many pixels, a glTF never re
     CHECK(given.find("data:application/octet-stream;base64,") != std::string::npos);
 }
 
+TEST_CASE("the grading's cap: what one grading reads of a submission's outputs is counted once, and refused past it") {
+    Folder f;
+    f.put("out/a.f32", std::string(4096, '\0'));
+    f.put("out/manifest.json", R"({"outputs": {"a": {"type": "f32", "file": "a.f32", "count": 1024, "components": 1}}})");
+    std::atomic<std::uint64_t> spent{0};
+    u::Caps caps;
+    caps.grading_bytes = 10000, caps.spent = &spent;
+    CHECK(grader::read_outputs((f.run() / "out").string(), caps).error.empty());
+    CHECK(grader::read_outputs((f.run() / "out").string(), caps).error.empty());
+    CHECK(spent == 8192);
+    CHECK(grader::read_outputs((f.run() / "out").string(), caps).error.find("more than 0 MiB together") != std::string::npos);
+}
+
 TEST_CASE("text that cannot lie: UTF-8 kept, bytes and controls escaped, lines kept single") {
     CHECK(u::line("plain, caf\xc3\xa9") == "plain, caf\xc3\xa9");
     CHECK(u::line("a\nLEAKED") == "a\\nLEAKED");
