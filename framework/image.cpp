@@ -1,3 +1,4 @@
+#include <cctype>
 #include <climits>
 #include "framework/image.hpp"
 
@@ -45,6 +46,23 @@ static std::vector<stbi_uc> read_png_bytes(const std::string& path) {
     return bytes;
 }
 
+// A chunk's type as text for a message: its letters, any other byte as \xHH (a hostile file's
+// type bytes are not text, and a message reaches reports that must be valid UTF-8).
+static std::string shown_chunk_type(const std::string& type) {
+    std::string out;
+    for (const char c : type) {
+        const auto u = static_cast<unsigned char>(c);
+        if (std::isalnum(u)) {
+            out += c;
+        } else {
+            char hex[8];
+            std::snprintf(hex, sizeof hex, "\\x%02X", unsigned(u));
+            out += hex;
+        }
+    }
+    return out;
+}
+
 // Checks what stb trusts before it allocates: the PNG signature (stb reads a dozen formats;
 // only PNG's decoder is to be exposed), every chunk lying inside the file (stb grows its
 // buffer to a chunk's declared length before reading it: a 100-byte file whose IDAT claims
@@ -63,7 +81,7 @@ static std::string check_png_structure(std::vector<stbi_uc>& b) {
         const std::uint32_t length = be32(at);
         const std::string type(reinterpret_cast<const char*>(&b[at + 4]), 4);
         if (length > b.size() - at - 12)
-            return "truncated: chunk '" + type + "' at byte " + std::to_string(at) + " declares " +
+            return "truncated: chunk '" + shown_chunk_type(type) + "' at byte " + std::to_string(at) + " declares " +
                    std::to_string(length) + " bytes, the file has " + std::to_string(b.size() - at - 12) + " left";
         if (at == 8 && type == "IHDR" && length >= 8) {
             const std::uint32_t w = be32(at + 8), h = be32(at + 12);
