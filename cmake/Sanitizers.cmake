@@ -37,6 +37,14 @@ foreach(format_runs obj:80000 gltf:30000 png:80000)
     FIXTURES_REQUIRED bumplab_sanitize SKIP_RETURN_CODE 77 TIMEOUT 300)
 endforeach()
 
+# The grader's readers of what a child leaves (fuzz/fuzz_run_folder.cpp): each input a whole
+# run folder, made and removed, so far fewer inputs in the same time (500: about 8 CPU seconds
+# on the 2-core machine, most of it the file system's).
+add_test(NAME "fuzz: run folders (the grader's readers)"
+  COMMAND bash ${sanitize_sh} fuzz ${BUMPLAB_SANITIZE_DIR} run_folder 500)
+set_tests_properties("fuzz: run folders (the grader's readers)" PROPERTIES
+  FIXTURES_REQUIRED bumplab_sanitize SKIP_RETURN_CODE 77 TIMEOUT 300)
+
 # A full disk (ENOSPC), a file-size limit (EFBIG) and malformed rubrics, for real: the
 # grader and the framework's writers in a tiny tmpfs (bubblewrap), fuzz/full_disk.sh.
 add_test(NAME "full disk and bad rubrics: clear errors, no partial files"

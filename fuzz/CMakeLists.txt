@@ -7,8 +7,9 @@
 #     tests that need no GL context (lab01_test ... lab06_test; not lab04's, which builds the
 #     scene, nor lab06's GLU test), as ctest tests of this tree;
 #   - with clang and its libFuzzer runtime, the fuzzers fuzz_obj, fuzz_gltf, fuzz_png
-#     (fuzz_reader.cpp); with another compiler they are left out and BUILD/fuzzers-off.txt
-#     says why.
+#     (fuzz_reader.cpp) and fuzz_run_folder (fuzz_run_folder.cpp: the grader's readers of what
+#     a child leaves, grader/untrusted.hpp); with another compiler they are left out and
+#     BUILD/fuzzers-off.txt says why.
 cmake_minimum_required(VERSION 3.22)
 project(bumplab_sanitize LANGUAGES CXX)
 
@@ -137,4 +138,18 @@ if(fuzzers_off STREQUAL "")
     target_link_libraries(fuzz_${format} PRIVATE san_core)
     target_link_options(fuzz_${format} PRIVATE -fsanitize=fuzzer)
   endforeach()
+
+  # The grader's trust boundary: untrusted.cpp and outputs.cpp, and grading_probes.cpp for
+  # read_batch_status and read_log. That file's other functions (probe views, runs, the
+  # reference cache) need the rest below from the grader: compiled here, never called.
+  find_package(ZLIB REQUIRED)
+  add_library(san_grader_read STATIC ${SRC}/grader/untrusted.cpp ${SRC}/grader/outputs.cpp
+    ${SRC}/grader/grading_probes.cpp
+    ${SRC}/grader/grading_stage.cpp ${SRC}/grader/grading_config.cpp ${SRC}/grader/process.cpp ${SRC}/grader/view.cpp)
+  target_link_libraries(san_grader_read PUBLIC san_core)
+  target_compile_options(san_grader_read PRIVATE ${instrument})
+  add_executable(fuzz_run_folder fuzz_run_folder.cpp)
+  target_compile_options(fuzz_run_folder PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(fuzz_run_folder PRIVATE san_grader_read ZLIB::ZLIB)
+  target_link_options(fuzz_run_folder PRIVATE -fsanitize=fuzzer)
 endif()

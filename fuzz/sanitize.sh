@@ -5,7 +5,8 @@
 #                                       with clang++ (else g++, without the fuzzers)
 #   fuzz/sanitize.sh unit BUILD         run that tree's unit tests (ASan + UBSan)
 #   fuzz/sanitize.sh fuzz BUILD FORMAT RUNS
-#                                       run fuzz_FORMAT from fuzz/corpus/FORMAT for RUNS inputs
+#                                       run fuzz_FORMAT (obj, gltf, png, run_folder) from
+#                                       fuzz/corpus/FORMAT for RUNS inputs
 #                                       (a fixed -seed, so a run is the same on every machine),
 #                                       and print how many it executed
 #
@@ -62,13 +63,18 @@ case "$cmd" in
     # reader allocate 512 MiB is a missing size check; -max_total_time only caps a slow machine.
     # Each input is written to a file (the readers take paths): in memory where there is a
     # tmpfs, in a folder removed afterwards even when the fuzzer aborted on a bug.
+    # fuzz_run_folder's inputs build whole run folders (up to 32 KiB of records), and its
+    # memory bound is the grader's (512 MiB: what a child's files can make a reader hold,
+    # ASan's quarantine kept small so that the figure is the readers').
+    max_len=8192 rss=2048 asan_extra=""
+    if [ "$format" = run_folder ]; then max_len=32768 rss=512 asan_extra=":quarantine_size_mb=64"; fi
     shm=/tmp; [ -d /dev/shm ] && [ -w /dev/shm ] && shm=/dev/shm
     TMPDIR="$(mktemp -d "$shm/bumplab-fuzz-XXXXXX")"; export TMPDIR
     trap 'rm -rf "$TMPDIR"' EXIT
     set +e
-    ASAN_OPTIONS="detect_leaks=1:allocator_may_return_null=0" UBSAN_OPTIONS="print_stacktrace=1" \
-      "$exe" -seed=1 -runs="$runs" -max_total_time=120 -timeout=10 -rss_limit_mb=2048 \
-        -malloc_limit_mb=512 -max_len=8192 -print_final_stats=1 \
+    ASAN_OPTIONS="detect_leaks=1:allocator_may_return_null=0$asan_extra" UBSAN_OPTIONS="print_stacktrace=1" \
+      "$exe" -seed=1 -runs="$runs" -max_total_time=120 -timeout=10 -rss_limit_mb="$rss" \
+        -malloc_limit_mb=512 -max_len="$max_len" -print_final_stats=1 \
         -artifact_prefix="$artifacts/" "$work" "$HERE/corpus/$format" >"$log" 2>&1
     rc=$?
     set -e
