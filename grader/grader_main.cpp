@@ -230,7 +230,8 @@ int main(int argc, char** argv) {
             if (t.verdict.rfind("grader error", 0) == 0) return 3;
         return 0;
     } catch (const std::exception& e) {
-        std::cerr << "bumplab_grader: " << e.what() << "\n";
+        // The message may name a file of the submission's: shown as text that cannot lie.
+        std::cerr << "bumplab_grader: " << grader::untrusted::text(e.what()) << "\n";
         // A broken rubric is the instructor's usage error (2); anything else failed grading (1).
         const int status = dynamic_cast<const RubricError*>(&e) ? 2 : 1;
         if (!opt.out.empty()) {

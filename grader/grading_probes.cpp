@@ -109,6 +109,7 @@ std::string blocked_call_verdict(const std::string& log) {
     else if (call == "fork" || call == "vfork") what = "tried to start a process";
     else if (call == "ptrace" || call.rfind("process_vm", 0) == 0) what = "tried to look into another process";
     else if (call == "socket") what = "tried to open a network connection";
+    else if (call.rfind("ioctl", 0) == 0) what = "tried to type into a terminal";
     else if (call == "mount" || call == "umount2" || call == "unshare" || call == "setns" || call == "pivot_root" ||
              call == "chroot" || call.rfind("clone", 0) == 0)
         what = "tried to change what it can see (namespaces, mounts)";
