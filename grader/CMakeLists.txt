@@ -116,6 +116,16 @@ foreach(entry ${corpus})
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_corpus.py --build ${CMAKE_BINARY_DIR} ${name})
   # 77: an entry that tests the jail where the jail cannot run (run_corpus.py, "needs_jail").
   set_tests_properties("grader corpus: ${name}" PROPERTIES SKIP_RETURN_CODE 77)
+  # "both_sandboxes": true: graded a second time without bubblewrap (BUMPLAB_SANDBOX=rlimits),
+  # where the attack is one on what the grader reads, which no jail changes.
+  file(READ ${CMAKE_CURRENT_SOURCE_DIR}/tests/submissions/${entry} entry_json)
+  string(JSON both ERROR_VARIABLE not_both GET "${entry_json}" both_sandboxes)
+  if(both)
+    add_test(NAME "grader corpus (fallback): ${name}"
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_corpus.py --build ${CMAKE_BINARY_DIR} ${name})
+    set_tests_properties("grader corpus (fallback): ${name}" PROPERTIES SKIP_RETURN_CODE 77
+      ENVIRONMENT "BUMPLAB_SANDBOX=rlimits")
+  endif()
 endforeach()
 # Entries store their change to solutions/ as change.patch, not copies (tests/test_corpus_changes.py).
 add_test(NAME "grader corpus: changes apply and no entry copies a solution"

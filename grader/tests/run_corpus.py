@@ -54,6 +54,9 @@ Hostile submissions (names starting h-) add:
                        the submission is packed into an archive with that trick added and given
                        to the grader as a file (grader/unpack.py must refuse it)
   "grader_exit": 1     the grader's exit status (default 0); results.json must be valid anyway
+  "both_sandboxes": true   ctest grades the entry a second time without bubblewrap
+                       (BUMPLAB_SANDBOX=rlimits; grader/CMakeLists.txt): an attack on what the
+                       grader reads, which the jail does not change
   "grader_max_rss_mb": N   the grader's own peak resident size (VmHWM; its probes not counted),
                        in MiB, must stay under N
   "needs_jail": "why"  what only bubblewrap's jail prevents: where the grader says it has no jail
