@@ -20,6 +20,7 @@ written beside OUT and renamed over it, so an interrupted run never leaves half 
 import argparse
 import json
 import os
+import re
 import shutil
 import stat
 import subprocess
@@ -35,7 +36,9 @@ INCLUDE = ["CMakeLists.txt", "bumplab", "cmake", "framework", "labs", "solutions
 # Test-only parts: the corpus (wrong and hostile submissions), the self-check's shipped data,
 # the test drivers, and the CMake files CMakeLists.txt includes OPTIONAL for the test suite.
 EXCLUDE_DIRS = ["grader/tests", "grader/reference"]
-KEEP = {"grader/tests/process_test.cpp", "grader/tests/metrics_test.cpp"}  # grader/CMakeLists.txt builds them wherever grader/tests is
+# grader/CMakeLists.txt builds the grader's unit tests (grader/tests/*_test.cpp) wherever
+# grader/tests is: they are kept, the corpus and the other test scripts are not.
+KEEP_PATTERN = re.compile(r"grader/tests/[a-z_]+_test\.cpp")
 EXCLUDE_FILES = {"cmake/StudentKitTest.cmake", "cmake/GradescopeTest.cmake", "cmake/Sanitizers.cmake",
                  "tools/gradescope/test_gradescope.py"}
 # Packages of ./bumplab's list that grading on Gradescope does not install, and why.
@@ -75,7 +78,7 @@ def source_files(root):
     for f in sorted(set(files)):
         if not any(f == i or f.startswith(i + "/") for i in INCLUDE):
             continue
-        if f in EXCLUDE_FILES or (any(f.startswith(d + "/") for d in EXCLUDE_DIRS) and f not in KEEP):
+        if f in EXCLUDE_FILES or (any(f.startswith(d + "/") for d in EXCLUDE_DIRS) and not KEEP_PATTERN.fullmatch(f)):
             continue
         if "__pycache__" in f.split("/") or f.endswith(".pyc"):
             continue
