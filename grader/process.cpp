@@ -46,14 +46,19 @@ void set_limit(int resource, long long soft, long long hard) {
 }
 
 // Bytes of all files under `dirs` (a disk filler's folder is watched while it runs).
+// Every entry counts as at least one 4 KiB block, as on disk: a million empty files (which
+// would cost the grader the walk here and the removal after) is over the quota too, at 65,536
+// entries for 256 MiB. Links are not followed.
 long long tree_bytes(const std::vector<std::string>& dirs) {
+    constexpr long long kBlock = 4096;
     long long total = 0;
     std::error_code ec;
     for (const auto& d : dirs)
         for (auto it = fs::recursive_directory_iterator(d, fs::directory_options::skip_permission_denied, ec);
              !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
             std::error_code e2;
-            if (it->is_regular_file(e2)) total += (long long)it->file_size(e2);
+            const bool regular = fs::is_regular_file(it->symlink_status(e2));
+            total += regular ? std::max(kBlock, (long long)it->file_size(e2)) : kBlock;
         }
     return total;
 }
