@@ -333,6 +333,9 @@ bool copy_tree(const fs::path& root, std::string_view rel, const fs::path& dst, 
                 const std::string child = p.rel.empty() ? e.name : p.rel + "/" + e.name;
                 if (++files > max_files) throw Refused("");
                 if (e.kind == Kind::folder) {
+                    // Each folder is walked to from the root again: a tree nested thousands deep
+                    // would cost the square of its depth. No run writes deeper than a few.
+                    if (std::count(child.begin(), child.end(), '/') >= 16) throw Refused("");
                     todo.push_back({child, p.to / e.name});
                 } else if (e.kind == Kind::regular) {
                     bytes += e.size;

@@ -62,7 +62,7 @@ std::vector<Entry> list(const std::filesystem::path& root, std::string_view rel,
 // read through read(); a link is made again as a link with the same target (read, never
 // followed) and any other special file as a FIFO, so that a reader of the copy refuses it by
 // name as it would have the original (`skipped` gets each one's path and kind). At most
-// max_files entries and max_bytes in all; false (and `dst` removed) when a cap is reached or a
+// max_files entries, max_bytes in all and 16 folders deep; false (and `dst` removed) when a cap is reached or a
 // write fails.
 bool copy_tree(const std::filesystem::path& root, std::string_view rel, const std::filesystem::path& dst,
                std::size_t max_files, std::uint64_t max_bytes, std::vector<std::string>* skipped = nullptr);

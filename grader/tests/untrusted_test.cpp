@@ -179,4 +179,9 @@ TEST_CASE("copy_tree keeps files, and links and FIFOs as what they are") {
     CHECK(skipped.size() == 2);
     CHECK(!u::copy_tree(f.run(), "", f.root / "copy2", 1, 1 << 20));  // over the count cap
     CHECK(!fs::exists(f.root / "copy2"));
+    fs::path deep = f.run();
+    for (int k = 0; k < 20; ++k) deep /= "d";
+    fs::create_directories(deep);
+    CHECK(!u::copy_tree(f.run(), "", f.root / "copy3", 100, 1 << 20));  // deeper than 16
+    CHECK(!fs::exists(f.root / "copy3"));
 }
