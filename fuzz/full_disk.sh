@@ -9,8 +9,10 @@
 #   ENOSPC; and under `ulimit -f` with SIGXFSZ ignored: EFBIG. Each must exit non-zero, name
 #   the file and the cause, and leave no file behind (no temporary, no partial, no stale
 #   results.json);
-# - rubrics with a syntax error, a missing key, a wrong type, an unknown metric: exit 2, the
-#   file and what is wrong named, before anything is compiled;
+# - rubrics with a syntax error, a missing key, a wrong type, an unknown metric, a misspelt or
+#   unknown key (of the rubric, a test, its case, an input, its compare object), a threshold
+#   without its tolerance_note: exit 2, the file, the test and what is wrong (the key) named,
+#   before anything is compiled; the rubric schema against the code's keys and docs/grader.md;
 # - an empty submission (graded as the stubs, with a note saying so) and an unreadable one
 #   (refused, exit 1, the file named).
 # Exit 0 passed, 1 failed, 77 skipped (no bubblewrap that can mount a tmpfs here).
@@ -130,7 +132,32 @@ bad_rubric "case.kind missing" "test 1 \('L01[^']*'\): case\.\"kind\" is missing
 bad_rubric "unknown metric" "test 1 \('L01[^']*'\): compare\.metric 'vector' is not one of" 'r["tests"][0]["compare"]["metric"]="vector"'
 bad_rubric "an input from no test" "test 'L01[^']*': case\.inputs\.x\.test names no test of this rubric \('L01\.T9 nothing'\)" 'r["tests"][0]["case"]["inputs"]={"x": {"from": "reference", "test": "L01.T9 nothing", "output": "o"}}'
 bad_rubric "a test that is not an object" "test 1: must be an object, not array" 'r["tests"][0]=[1]'
+# Keys the grader does not read are refused by name (a misspelt tolerance would otherwise grade
+# with the default), with the keys that part knows; a threshold needs its tolerance_note.
+bad_rubric "a misspelt compare key" "test 1 \('L01[^']*'\): compare has an unknown key 'angel_deg' \(the metric 'vectors' knows: output, metric, tolerance_note, .*angle_deg.*\); fix the spelling or remove it" 'c=r["tests"][0]["compare"]; c["angel_deg"]=c.pop("angle_deg")'
+bad_rubric "a misspelt case key" "test 9 \('L01[^']*'\): case has an unknown key 'param' \(a case knows: kind, params, inputs, cpu_seconds, wall_seconds\)" 'c=r["tests"][8]["case"]; c["param"]=c.pop("params")'
+bad_rubric "a misspelt input key" "test 10 \('L01[^']*'\): case\.inputs\.cube_map has an unknown key 'outputs' \(an input knows: from, test, output\)" 'i=r["tests"][9]["case"]["inputs"]["cube_map"]; i["outputs"]=i.pop("output")'
+bad_rubric "an unknown key of a test" "test 3 \('L01[^']*'\): the test has an unknown key 'visiblity' \(a test knows: name, points, visibility, run_with, about, case, compare\)" 'r["tests"][2]["visiblity"]=r["tests"][2].pop("visibility")'
+bad_rubric "an unknown top-level key" "the rubric has an unknown key 'test_count' \(a rubric knows: lab, about, tests\)" 'r["test_count"]=12'
+bad_rubric "a key of another metric" "test 9 \('L01[^']*'\): compare has an unknown key 'tolerance' \(the metric 'image' knows: .*pixel_tolerance" 'r["tests"][8]["compare"]["tolerance"]=0.1'
+bad_rubric "a fraction for a whole number" "test 9 \('L01[^']*'\): compare\.\"pixel_tolerance\" must be a whole number, not a fraction" 'r["tests"][8]["compare"]["pixel_tolerance"]=8.5'
+bad_rubric "a threshold without its tolerance_note" "test 1 \('L01[^']*'\): compare gives the thresholds angle_deg, unit_tolerance but no tolerance_note" 'r["tests"][0]["compare"].pop("tolerance_note")'
+bad_rubric "an empty tolerance_note" "test 3 \('L01[^']*'\): compare gives the threshold tolerance but no tolerance_note" 'r["tests"][2]["compare"]["tolerance_note"]=" "'
 cp "$SRC/grader/rubrics/01-normalization-cubemap.json" "$RUBRIC"
+
+# The schema (grader/rubric_schema.cpp) against the code and the doc: its compare keys are the
+# ones the metrics and grading_grade.cpp name (tolerance_note is read by people only), and
+# docs/grader.md holds its table as `bumplab_grader rubric-keys` prints it.
+checks=$((checks + 1))
+code_keys="$( { grep -ohE '(spec|cmp)\.(value|contains|at)\("[a-z_]+"' "$SRC"/grader/metrics.cpp "$SRC"/grader/metrics_geometry.cpp "$SRC"/grader/grading_grade.cpp
+                grep -ohE 'named_output\(spec, "[a-z_]+"' "$SRC"/grader/metrics_geometry.cpp; } | grep -oE '"[a-z_]+"' | tr -d '"' | grep -vx 'case\|compare' | sort -u)"
+schema_keys="$("$GRADER" rubric-keys | awk -F' [|] ' '$1 ~ /^[|] `compare`/ {print $2}' | tr -d '`' | grep -vx 'tolerance_note' | sort -u)"
+if [ "$code_keys" = "$schema_keys" ]; then pass "rubric schema: its compare keys are those the code reads ($(echo $schema_keys | wc -w))"
+else fail "rubric schema: compare keys read by the code but not in grader/rubric_schema.cpp: $(comm -23 <(echo "$code_keys") <(echo "$schema_keys") | tr '\n' ' ')/ listed there but read by no code: $(comm -13 <(echo "$code_keys") <(echo "$schema_keys") | tr '\n' ' ')"; fi
+checks=$((checks + 1))
+sed -n '/^<!-- rubric-keys: begin/,/^<!-- rubric-keys: end/p' "$SRC/docs/grader.md" | sed '1d;$d' > "$WORK/doc-keys"
+if "$GRADER" rubric-keys | diff -u "$WORK/doc-keys" - > "$WORK/log"; then pass "rubric schema: docs/grader.md's table of keys is the schema's"
+else fail "rubric schema: docs/grader.md's table of keys differs from \`bumplab_grader rubric-keys\` (paste its output between the rubric-keys lines):"; sed 's/^/    /' "$WORK/log" >&2; fi
 
 # 5. An empty submission: graded as the stubs, and said so (exit 0: every test was judged).
 rm -rf "$WORK/out"

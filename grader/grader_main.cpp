@@ -6,12 +6,14 @@
 //   bumplab_grader --config ... check [LAB] [--reference-data DIR]   the public tests, shipped
 //                                                      reference data (grader/reference)
 //   bumplab_grader --config ... reference --out DIR    reference data from solutions/
+//   bumplab_grader rubric-keys                         the keys a rubric may have (docs/grader.md)
 //
 // One tangent's trip: the submission's manifest files are staged, each lab is compiled into
 // its own shared library (a compile error ends that lab only), the lab's probe runs each test
 // case in its own limited process, and the outputs are read back as untrusted data and
 // compared with the reference's. Nothing of the student's runs in this process.
 #include "grader/grading.hpp"
+#include "grader/rubric_schema.hpp"
 
 using namespace grader;
 
@@ -52,7 +54,8 @@ int usage() {
                  "       bumplab_grader --config FILE grade [--labs 01,02]   (BUMPLAB_GRADE_SUBMISSION, BUMPLAB_GRADE_OUT)\n"
                  "       bumplab_grader --config FILE check [LAB] [--out DIR]\n"
                  "       bumplab_grader --config FILE reference --out DIR\n"
-                 "       bumplab_grader --config FILE sandbox      (which sandbox; exit 0 with the jail, 1 without)\n";
+                 "       bumplab_grader --config FILE sandbox      (which sandbox; exit 0 with the jail, 1 without)\n"
+                 "       bumplab_grader rubric-keys                (the keys a rubric may have, as docs/grader.md's table)\n";
     return 2;
 }
 
@@ -94,6 +97,10 @@ int main(int argc, char** argv) {
         const char* out = std::getenv("BUMPLAB_GRADE_OUT");
         if (positional.empty() && sub && *sub) positional.push_back(sub);
         if (opt.out.empty() && out && *out) opt.out = out;
+    }
+    if (command == "rubric-keys") {
+        std::cout << grader::rubric_schema::markdown();
+        return 0;
     }
     try {
         if (opt.config.empty() || command.empty()) return usage();

@@ -111,9 +111,11 @@ struct RubricError : bumplab::InputError {
     using bumplab::InputError::InputError;
 };
 
-// Reads and checks a lab's rubric (docs/grader.md, "Rubrics"): every key the grader reads is
-// checked here for presence and type, so that a mistake in the file stops grading at once with
-// its place named, instead of turning into a "grader error" for every submission.
+// Reads and checks a lab's rubric (docs/grader.md, "Rubrics"): every key against the keys the
+// grader reads (grader/rubric_schema.hpp: presence, type, allowed values; a key it does not know
+// is refused by name), every threshold beside its tolerance_note, and every test a key names,
+// so that a mistake in the file stops grading at once with its place named, instead of turning
+// into a "grader error" for every submission or grading silently with a default.
 std::vector<RubricTest> load_rubric(const Config& cfg, const LabInfo& lab);
 
 // The tests a student's self-check can run: public, run on the student's code, and needing no

@@ -1,4 +1,5 @@
 #include "grader/grading.hpp"
+#include "grader/rubric_schema.hpp"
 
 namespace grader {
 
@@ -98,9 +99,13 @@ std::vector<RubricTest> load_rubric(const Config& cfg, const LabInfo& lab) {
     }
     if (!j.is_object() || !j.contains("tests") || !j["tests"].is_array())
         throw RubricError(path.string() + ": the rubric must be an object with a \"tests\" array", hint);
+    namespace schema = rubric_schema;
+    if (const std::string f = schema::fault(j, schema::rubric_keys(), "the rubric", "a rubric"); !f.empty())
+        throw RubricError(path.string() + ": " + f, hint);
+    if (j.contains("lab") && j["lab"] != lab.folder)
+        throw RubricError(path.string() + ": \"lab\" is '" + j["lab"].get<std::string>() + "', but the file is lab " + lab.folder + "'s",
+                          hint);
     std::vector<RubricTest> tests;
-    static const std::set<std::string> visibilities = {"visible", "hidden", "after_due_date", "after_published"};
-    static const std::set<std::string> metrics = {"vectors", "scalars", "texels", "image", "tangents", "mesh"};
     std::set<std::string> names;
     for (const auto& t : j["tests"]) {
         const std::string where = path.string() + ": test " + std::to_string(tests.size() + 1) +
@@ -108,64 +113,39 @@ std::vector<RubricTest> load_rubric(const Config& cfg, const LabInfo& lab) {
                                        ? " ('" + t["name"].get<std::string>() + "')"
                                        : std::string());
         const auto bad = [&](const std::string& what) { throw RubricError(where + ": " + what, hint); };
-        // Key `key` of object `o` (named `at`): present unless optional, and of the type wanted.
-        const auto want = [&](const json& o, const char* at, const char* key, json::value_t type, bool optional) {
-            if (!o.contains(key)) {
-                if (!optional) bad(std::string(at) + "\"" + key + "\" is missing");
-                return;
-            }
-            const json& v = o[key];
-            const bool ok = type == json::value_t::number_float ? v.is_number() : v.type() == type;
-            if (!ok)
-                bad(std::string(at) + "\"" + key + "\" must be " +
-                    (type == json::value_t::string   ? "a string"
-                     : type == json::value_t::object ? "an object"
-                                                     : "a number") +
-                    ", not " + v.type_name());
+        // Each part against its keys (grader/rubric_schema.cpp): a key no code reads is refused
+        // by name, so a misspelt tolerance cannot grade silently with the default.
+        const auto check = [&](const json& o, const std::vector<schema::Key>& keys, const std::string& at,
+                               const std::string& owner) {
+            if (const std::string f = schema::fault(o, keys, at, owner); !f.empty()) bad(f);
         };
         if (!t.is_object()) bad(std::string("must be an object, not ") + t.type_name());
-        want(t, "", "name", json::value_t::string, false);
-        want(t, "", "points", json::value_t::number_float, false);
-        want(t, "", "visibility", json::value_t::string, true);
-        want(t, "", "run_with", json::value_t::string, true);
-        want(t, "", "case", json::value_t::object, false);
-        want(t, "", "compare", json::value_t::object, false);
+        check(t, schema::test_keys(), "the test", "a test");
         const json& c = t["case"];
-        want(c, "case.", "kind", json::value_t::string, false);
-        want(c, "case.", "params", json::value_t::object, true);
-        want(c, "case.", "inputs", json::value_t::object, true);
-        want(c, "case.", "cpu_seconds", json::value_t::number_float, true);
-        want(c, "case.", "wall_seconds", json::value_t::number_float, true);
+        check(c, schema::case_keys(), "case", "a case");
         const json inputs = c.value("inputs", json::object());  // value() returns a copy: keep it alive
         for (const auto& [name, from] : inputs.items()) {
-            const std::string at = "case.inputs." + name + ".";
-            if (!from.is_object()) bad(at.substr(0, at.size() - 1) + " must be an object");
-            for (const char* key : {"from", "test", "output"}) want(from, at.c_str(), key, json::value_t::string, false);
-            if (from["from"] != "reference" && from["from"] != "submission")
-                bad(at + "from must be \"reference\" or \"submission\"");
+            const std::string at = "case.inputs." + name;
+            if (!from.is_object()) bad(at + " must be an object");
+            check(from, schema::input_keys(), at, "an input");
         }
         const json& cmp = t["compare"];
-        want(cmp, "compare.", "output", json::value_t::string, false);
-        want(cmp, "compare.", "metric", json::value_t::string, false);
-        want(cmp, "compare.", "groups", json::value_t::string, true);
-        want(cmp, "compare.", "distinctive_input", json::value_t::object, true);
-        want(cmp, "compare.", "failure_hint", json::value_t::string, true);
-        want(cmp, "compare.", "hint_baseline", json::value_t::string, true);
+        if (!cmp.contains("metric")) bad("compare.\"metric\" is missing");
+        if (!cmp["metric"].is_string()) bad(std::string("compare.\"metric\" must be a string, not ") + cmp["metric"].type_name());
+        const std::string metric = cmp["metric"];
+        const std::vector<schema::Key>* keys = schema::compare_keys(metric);
+        if (!keys) bad("compare.metric '" + metric + "' is not one of vectors, scalars, texels, image, tangents, mesh");
+        check(cmp, *keys, "compare", "the metric '" + metric + "'");
         if (cmp.contains("distinctive_input"))
-            for (const char* key : {"baseline", "input", "with"})
-                want(cmp["distinctive_input"], "compare.distinctive_input.", key, json::value_t::string, false);
-        if (!metrics.count(cmp["metric"].get<std::string>()))
-            bad("compare.metric '" + cmp["metric"].get<std::string>() +
-                "' is not one of vectors, scalars, texels, image, tangents, mesh");
+            check(cmp["distinctive_input"], schema::distinctive_input_keys(), "compare.distinctive_input", "distinctive_input");
+        if (cmp.contains("hint_baseline") && !cmp.contains("failure_hint"))
+            bad("compare.hint_baseline is given without a failure_hint (it says when the hint is given)");
+        if (const std::string f = schema::note_fault(cmp, *keys); !f.empty()) bad(f);
         RubricTest r;
         r.spec = t;
         r.name = t["name"], r.points = t["points"], r.visibility = t.value("visibility", "visible");
         r.run_with = t.value("run_with", "submission");
         if (!(r.points >= 0)) bad("points must be 0 or more");
-        if (r.run_with != "submission" && r.run_with != "reference")
-            bad("run_with '" + r.run_with + "' is not one of submission, reference");
-        if (!visibilities.count(r.visibility))
-            bad("visibility '" + r.visibility + "' is not one of visible, hidden, after_due_date, after_published");
         if (r.name.rfind("L" + lab.id + ".T", 0) != 0) bad("the name does not start with a task ID of lab " + lab.id + " (L" + lab.id + ".T...)");
         if (!names.insert(r.name).second) bad("two tests are named '" + r.name + "'");
         tests.push_back(r);

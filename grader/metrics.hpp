@@ -24,6 +24,9 @@
 //            angle_deg (0.01), texcoord_tolerance (1e-5), args (an output [radius, slices,
 //            stacks, error] of the reference: names a missing seam), pass_fraction (1.0)
 // Every number a rubric gives is documented beside it there, with where it came from.
+// The keys each metric accepts, their defaults and which are thresholds (each needing a
+// tolerance_note) are listed in grader/rubric_schema.cpp: a key read here must be added there,
+// or load_rubric refuses the rubrics that use it.
 #pragma once
 #include <map>
 #include <set>
