@@ -17,7 +17,8 @@ std::vector<std::string> private_tmp(grader::View& v) {
 }
 
 fs::path find_labs_root(const fs::path& submission) {
-    if (fs::is_directory(submission / "labs")) return submission / "labs";
+    std::error_code ec;  // a labs/ that is a link is not followed (it could point anywhere)
+    if (fs::is_directory(fs::symlink_status(submission / "labs", ec))) return submission / "labs";
     return submission;
 }
 
@@ -107,14 +108,26 @@ Stage stage_and_compile(const Config& cfg, const std::vector<LabInfo>& labs, con
         fs::create_directories(dst);
         for (const auto& f : lab.files) {
             const fs::path src = root / lab.folder / f;
-            const auto status = fs::symlink_status(src, ec);
-            if (ec && ec != std::errc::no_such_file_or_directory) unreadable(src, ec.message());
-            const bool usable = fs::is_regular_file(status) && fs::file_size(src, ec) <= (1u << 20);
-            if (usable && !std::ifstream(src, std::ios::binary)) unreadable(src, std::strerror(errno));
-            st.taken += usable;
+            const std::string rel = lab.folder + "/" + f;
+            // Read as the submission's other bytes are (grader/untrusted.hpp): a link in any
+            // component (the lab's folder linked to solutions/, say) or a file that is not a
+            // regular one is not taken, and named; neither is a file over 1 MiB.
+            std::optional<std::string> bytes;
+            const untrusted::Kind kind = untrusted::kind_of(root, rel);
+            if (kind == untrusted::Kind::regular) {
+                if (::access(src.c_str(), R_OK) != 0) unreadable(src, std::strerror(errno));
+                try {
+                    bytes = untrusted::read(root, rel, 1u << 20);
+                } catch (const untrusted::Refused& e) {
+                    st.ignored.push_back(prefix + rel + " (not taken: " + e.what() + ")");
+                }
+            } else if (kind != untrusted::Kind::missing) {
+                st.ignored.push_back(prefix + rel + " (not taken: " + untrusted::kind_name(kind) + ")");
+            }
+            st.taken += bool(bytes);
             // A missing (or unusable) file counts as the shipped stub.
-            fs::copy_file(usable ? src : fs::path(cfg.source_dir) / "labs" / lab.folder / f, dst / f,
-                          fs::copy_options::overwrite_existing);
+            if (bytes) write_text(dst / f, *bytes);
+            else fs::copy_file(fs::path(cfg.source_dir) / "labs" / lab.folder / f, dst / f, fs::copy_options::overwrite_existing);
         }
     }
     grader::Limits compile_limits;

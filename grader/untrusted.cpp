@@ -59,7 +59,7 @@ std::string shown(std::string_view rel) { return rel.empty() ? std::string("its 
 // The root, opened as a folder without following a link in its last component (the grader
 // made every folder above it).
 Fd open_root(const fs::path& root) {
-    Fd fd(::open(root.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC));
+    Fd fd(::open(root.c_str(), O_PATH | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC));
     if (fd.fd < 0)
         throw Refused("its folder cannot be opened (" + std::string(std::strerror(errno)) + ")");
     return fd;
@@ -89,7 +89,8 @@ Fd walk(const fs::path& root, const std::vector<std::string>& parts, std::size_t
             *blocked = k, *where = path;
             return Fd();
         }
-        Fd next(::openat(dir.fd, parts[i].c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC));
+        // O_PATH: passing through a folder needs only the right to search it, as for any path.
+        Fd next(::openat(dir.fd, parts[i].c_str(), O_PATH | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC));
         if (next.fd < 0) {
             *blocked = Kind::other, *where = path;
             return Fd();
@@ -287,8 +288,8 @@ std::vector<Entry> list(const fs::path& root, std::string_view rel, std::size_t 
         throw Refused("your code left " + std::string(kind_name(blocked)) + " at " + line(where) +
                       ", where the grader expects a folder");
     }
-    const int listing = ::dup(dir.fd);
-    if (listing < 0) throw Refused(shown(rel) + " cannot be listed");
+    const int listing = ::openat(dir.fd, ".", O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (listing < 0) throw Refused(shown(rel) + " cannot be listed (" + std::strerror(errno) + ")");
     DIR* d = ::fdopendir(listing);
     if (!d) {
         ::close(listing);

@@ -75,6 +75,10 @@ Any entry may add:
 
   "extra_files": {"PATH": "TEXT"}   files written into the submission (PATH relative to the
                        folder that holds labs/), which no lab asks for
+  "links": {"PATH": "TARGET"}   symbolic links made in the submission (PATH relative to the
+                       folder that holds labs/, replacing what is there; "{root}" in TARGET is
+                       the repository's folder, found when the entry runs)
+  "total": N           results.json's score must be N
   "ignored": ["PATH"]  each must be named in results.json's output and in report.html (the
                        grader lists what it did not use, so a misplaced file is seen)
   "not_ignored": ["PATH"]  files beside labs/ that must not be listed (a project's README)
@@ -524,6 +528,14 @@ def main():
             os.makedirs(os.path.dirname(dst), exist_ok=True)
             with open(dst, "w") as f:
                 f.write(text)
+        for path, target in expect.get("links", {}).items():
+            dst = os.path.join(tmp, "submission", path)
+            if os.path.isdir(dst) and not os.path.islink(dst):
+                shutil.rmtree(dst)
+            elif os.path.lexists(dst):
+                os.remove(dst)
+            os.makedirs(os.path.dirname(dst), exist_ok=True)
+            os.symlink(target.replace("{root}", ROOT), dst)
         out = os.path.join(tmp, "out")
         grader = os.path.join(args.build, "bin", "bumplab_grader")
         config = os.path.join(args.build, "grader", "config.json")
@@ -601,6 +613,8 @@ def main():
                 self_check = json.load(f)
     tests = {t["name"]: t for t in results["tests"]}
     failures = word_failures + check_results(results, expect)
+    if "total" in expect and abs(results["score"] - expect["total"]) > 1e-9:
+        failures.append(f"the total is {results['score']}, expected {expect['total']}")
     if "grader_max_rss_mb" in expect and max_rss_mb > expect["grader_max_rss_mb"]:
         failures.append(f"the grader grew to {max_rss_mb:.0f} MiB, over the entry's "
                         f"{expect['grader_max_rss_mb']} MiB")
