@@ -51,7 +51,10 @@ ProbeStage stage_probe(const Config& cfg, const std::vector<ProbeJob>& jobs, std
     const fs::path common = fs::path(lab.scene_dir).parent_path() / "common";
     for (const auto& f : scene_files(common)) v.file("scenes/common/" + f, common / f);
     for (const auto& f : lab.files)
-        if (fs::is_regular_file(fs::path(first.lab_dir) / f)) v.file("lab/" + f, fs::path(first.lab_dir) / f);
+        // The files a probe reads at run time (shaders), never the lab's sources: in the
+        // reference's runs on a submission's data those are the solution's.
+        if (fs::path(f).extension() != ".cpp" && fs::is_regular_file(fs::path(first.lab_dir) / f))
+            v.file("lab/" + f, fs::path(first.lab_dir) / f);
     for (std::size_t k = 0; k < jobs.size(); ++k) {
         const ProbeJob& job = jobs[k];
         fs::remove_all(job.dir);

@@ -71,7 +71,7 @@ PROBE = SYSTEM + [
     r"/bumplab/lib", r"/bumplab/lib/liblab05_(probe|code)\.so",
     r"/bumplab/scenes", r"/bumplab/scenes/(common|05-lengyel)",
     r"/bumplab/scenes/common/(bricks_normal\.png|lines\.frag|lines\.vert)", r"/bumplab/scenes/05-lengyel/bump\.(vert|frag)",
-    r"/bumplab/lab", r"/bumplab/lab/tangents\.cpp",
+    r"/bumplab/lab", r"/bumplab/lab/(normalize\.frag)",
     r"/bumplab/in(/\d+(/[a-z_]+\.[a-z0-9]+)?)?",
     r"/bumplab/run", r"/bumplab/run/\d+", r"/bumplab/run/\d+/(case\.json|census\.txt|log\.txt|status\.json|out(/[a-z_.0-9]+)?)",
 ]
