@@ -178,6 +178,12 @@ grader::Report grade(const Config& cfg, const Options& opt) {
                 auto it = runs.find(test);
                 if (it == runs.end() || !it->second.ok || !it->second.outputs->items.count(output)) {
                     missing = "it needs the output '" + output + "' of \"" + test + "\", which is missing";
+                    // Why, where it can be told: the run failed (its own test says how), or the
+                    // mesh's arrays are there but glTF cannot hold them (w not +-1, a zero tangent).
+                    if (it != runs.end() && !it->second.ok) missing += ": that test's run failed";
+                    else if (it != runs.end())
+                        if (const std::string why = grader::why_no_mesh(output, it->second.outputs->items); !why.empty())
+                            missing += ": your mesh could not be written as glTF (" + why + ")";
                     break;
                 }
                 const grader::Output& o = it->second.outputs->items.at(output);

@@ -27,6 +27,7 @@ Comparison compare_vectors(const nlohmann::json& spec, const Output& st, const O
     const std::size_t n = ref.count;
     std::vector<Vec> s(n), r(n);
     std::size_t nonfinite = 0, zero = 0, within = 0, negated = 0, not_unit = 0, w_flipped = 0, dir_ok = 0;
+    std::size_t w_bad = 0, w_zero = 0;
     double worst_deg = 0;
     std::vector<char> ok(n, 0);
     std::size_t angles_measured = 0;
@@ -46,8 +47,12 @@ Comparison compare_vectors(const nlohmann::json& spec, const Output& st, const O
         if (ca > -2) worst_deg = std::max(worst_deg, std::acos(ca) * 180.0 / M_PI), ++angles_measured;
         const bool unit_ok = !unit || std::abs(len - 1.0) <= unit_tol;
         if (angle_ok && !unit_ok) ++not_unit;
-        const bool w_ok = comps < 4 || (s[i].x[3] > 0) == (r[i].x[3] > 0);
-        if (angle_ok && unit_ok && !w_ok) ++w_flipped;
+        // w is +1 or -1 (a handedness), of the reference's sign; "flipped" only when it is
+        // one of the two, the other one.
+        const bool w_pm1 = comps < 4 || std::abs(std::abs(double(s[i].x[3])) - 1.0) <= 1e-3;
+        const bool w_ok = comps < 4 || (w_pm1 && (s[i].x[3] > 0) == (r[i].x[3] > 0));
+        if (comps == 4 && !w_pm1) ++w_bad, w_zero += s[i].x[3] == 0.0f;
+        if (angle_ok && unit_ok && w_pm1 && !w_ok) ++w_flipped;
         if (angle_ok) ++dir_ok;
         ok[i] = angle_ok && unit_ok && w_ok;
         within += ok[i];
@@ -77,6 +82,9 @@ Comparison compare_vectors(const nlohmann::json& spec, const Output& st, const O
                                 ": a normalize() is missing");
     if (w_flipped > 0.5 * fn)
         c.diagnostics.push_back("handedness (w) flipped on " + percent(w_flipped / fn));
+    if (w_bad > 0.01 * fn)
+        c.diagnostics.push_back(w_zero == w_bad ? "w is 0 on " + percent(w_bad / fn) + ": it must be +1 or -1 (the handedness)"
+                                                : "w is not +1 or -1 on " + percent(w_bad / fn) + ": it is a sign, +1 or -1");
     std::vector<std::size_t> all(n);
     for (std::size_t i = 0; i < n; ++i) all[i] = i;
     if (dir >= 3 && negated <= 0.9 * fn && dir_ok < 0.9 * fn) {
@@ -208,7 +216,7 @@ Comparison compare_texels(const nlohmann::json& spec, const Output& st, const Ou
                                 ", the reference " + std::to_string(r.width) + "x" + std::to_string(r.height));
         return c;
     }
-    std::size_t within = 0, black = 0, off_by_one = 0;
+    std::size_t within = 0, black = 0, off_by_one = 0, off_by_more = 0;
     std::array<std::size_t, 8> inverted{};  // by mask of the channels inverted (1 red, 2 green, 4 blue)
     const std::size_t n = std::size_t(s.width) * s.height;
     for (int y = 0; y < s.height; ++y)
@@ -216,6 +224,7 @@ Comparison compare_texels(const nlohmann::json& spec, const Output& st, const Ou
             const int d = texel_diff(s, x, y, r, x, y);
             within += d <= lsb;
             off_by_one += d == 1;
+            off_by_more += d > 1;
             const std::uint8_t* sp = s.at(x, y);
             const std::uint8_t* rp = r.at(x, y);
             black += sp[0] == 0 && sp[1] == 0 && sp[2] == 0;
@@ -233,9 +242,10 @@ Comparison compare_texels(const nlohmann::json& spec, const Output& st, const Ou
     c.passed = c.fraction >= spec.value("pass_fraction", 1.0);
     c.metrics.push_back(percent(c.fraction) + " of " + std::to_string(n) + " texels within " +
                         std::to_string(lsb) + " of the reference's bytes");
-    if (off_by_one > 0.1 * n)
+    // The rounding hint only when rounding is all that differs: no texel off by more than 1.
+    if (off_by_one > 0.1 * n && off_by_more == 0)
         c.diagnostics.push_back(percent(double(off_by_one) / n) +
-                                " of texels differ by exactly 1: the reference rounds as floor(128 + 127 n)");
+                                " of texels differ by exactly 1, and none by more: the reference rounds as floor(128 + 127 n)");
     if (c.passed) return c;
     if (black > 0.99 * n) {
         stub_output(c, "the texture is all black: the stub is still in place (the TODO is not done)");

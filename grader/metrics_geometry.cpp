@@ -100,7 +100,7 @@ Comparison compare_tangents(const nlohmann::json& spec, const Output& st, const 
     const double zero_len = std::max(1e-6 * scale, 1e-12);
 
     std::size_t within = 0, nonfinite = 0, zero = 0, negated = 0, swapped = 0, not_unit = 0, not_orth = 0,
-                w_flipped = 0, w_bad = 0, w_always_plus = 0, wrong_length = 0;
+                w_flipped = 0, w_bad = 0, w_zero = 0, w_always_plus = 0, wrong_length = 0;
     double worst_deg = 0, worst_dot = 0, min_len = 1e300, max_len = 0;
     std::vector<char> ok(n, 0), wrong_dir(n, 0);
     std::size_t angles_measured = 0, dots_measured = 0;
@@ -161,6 +161,7 @@ Comparison compare_tangents(const nlohmann::json& spec, const Output& st, const 
             const double w = s.x[3];
             const bool pm1 = std::abs(std::abs(w) - 1.0) <= 1e-3;
             w_bad += !pm1;
+            w_zero += w == 0.0;
             if (!match) w_ok = pm1;  // no reference direction: only w = +-1 (the fallback's +1 below)
             else if (handedness) {
                 w_ok = pm1 && (w > 0) == (r.x[3] > 0);
@@ -227,7 +228,9 @@ Comparison compare_tangents(const nlohmann::json& spec, const Output& st, const 
         else if (w_always_plus == 0) d += ": w = -1 where the reference has +1 (the sign test reversed?)";
         c.diagnostics.push_back(d);
     }
-    if (w_bad > 0.01 * fn) c.diagnostics.push_back("w is not +1 or -1 on " + percent(w_bad / fn) + " of " + what);
+    if (w_bad > 0.01 * fn)
+        c.diagnostics.push_back(w_zero == w_bad ? "w is 0 on " + percent(w_bad / fn) + " of " + what + ": it must be +1 or -1 (the handedness)"
+                                                : "w is not +1 or -1 on " + percent(w_bad / fn) + " of " + what);
     // Missing accumulation: a wrong vertex whose tangent is one of its own triangles' directions.
     if (match && s_indices && s_positions && s_texcoords) {
         const auto around = per_triangle_directions(*s_positions, *s_texcoords, *s_indices, spec.value("tdir", false));

@@ -223,6 +223,16 @@ ProbeOutputs read_outputs(const std::string& dir, const untrusted::Caps& caps) {
     return out;
 }
 
+std::string why_no_mesh(const std::string& name, const std::map<std::string, Output>& items) {
+    if (!items.count(name + ".positions")) return "";
+    try {
+        bumplab::encode_gltf(mesh_from_arrays(name, items), name);
+        return "";
+    } catch (const std::exception& e) {
+        return untrusted::line(e.what(), 300);
+    }
+}
+
 void write_input(const Output& o, const std::string& path) {
     if (o.type == "f32") bumplab::write_file_atomic(path, o.data.data(), o.data.size() * sizeof(float));
     else if (o.type == "png") bumplab::write_png(path, o.image, bumplab::PngSpeed::fast);

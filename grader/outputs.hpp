@@ -49,6 +49,11 @@ ProbeOutputs read_outputs(const std::string& dir, const untrusted::Caps& caps = 
 // values, never as the file the submission's process left.
 void write_input(const Output& o, const std::string& path);
 
+// Why a run that wrote the arrays of the mesh `name` (NAME.positions ...) has no glTF of it
+// (the probe's writer leaves it out when glTF cannot hold the mesh): "tangents[3].w is 0, glTF
+// needs +1 or -1", ...; "" when it has no such arrays or they would make a mesh.
+std::string why_no_mesh(const std::string& name, const std::map<std::string, Output>& items);
+
 // Whether two outputs hold the same values (type, shape and every number or pixel).
 bool same_values(const Output& a, const Output& b);
 
