@@ -130,6 +130,14 @@ endforeach()
 # Entries store their change to solutions/ as change.patch, not copies (tests/test_corpus_changes.py).
 add_test(NAME "grader corpus: changes apply and no entry copies a solution"
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_corpus_changes.py)
+# Mutation testing (tools/mutants/README.md): the fixed sample of mutants of solutions/, each
+# graded as a submission; a sampled mutant that survives (full marks), unless it is a reviewed
+# equivalent one or a reported known survivor, fails it. About 40 s on 2 cores, cache warm.
+add_test(NAME "grader mutants: the fixed sample is killed"
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tools/mutants/mutants.py --build ${CMAKE_BINARY_DIR}
+          --sample --jobs 2 --out ${CMAKE_BINARY_DIR}/mutants/sample.md
+          --records ${CMAKE_BINARY_DIR}/mutants/sample-results.json)
+set_tests_properties("grader mutants: the fixed sample is killed" PROPERTIES TIMEOUT 300 COST 40)
 
 add_test(NAME "grader report.html loads in headless chromium"
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_report.py --build ${CMAKE_BINARY_DIR})
