@@ -28,6 +28,8 @@
 //     image no larger a side, its renderer is printable ASCII and its error clean text;
 //   - kind_of says what the file system holds (checked here without following a link);
 //   - read_if_present returns bytes only for a regular file reached through folders alone;
+//   - write_input gives another tree exactly the checked values (an f32's bytes, a PNG that
+//     decodes to the same pixels, the mesh's encoding), and same_values(o, o) holds;
 //   - copy_tree's copy matches its original entry by entry (a regular file only for a regular
 //     file, the same bytes; a link only for a link, the same target), within its caps, or is
 //     absent;
@@ -60,6 +62,7 @@
 #include <vector>
 #include <zlib.h>
 
+#include "framework/image.hpp"
 #include "grader/grading.hpp"
 #include "grader/outputs.hpp"
 #include "grader/untrusted.hpp"
@@ -807,6 +810,25 @@ void check_outputs(const Checker& c, const grader::ProbeOutputs& po, const ut::C
         }
     }
     if (data_bytes > caps.data_bytes) fail("read_outputs returned " + std::to_string(data_bytes) + " bytes of arrays");
+    // What another tree's probe would be given (write_input): the checked values, re-encoded.
+    for (const auto& [name, o] : po.items) {
+        if (o.type == "gltf" && !o.mesh) continue;  // shipped data that kept no arrays: never given
+        if (!grader::same_values(o, o)) fail("same_values is false for an output and itself: " + show(name));
+        const std::string given = c.s.dir + "/given." + o.type;
+        grader::write_input(o, given);
+        if (o.type == "png") {
+            const bumplab::Image back = bumplab::read_png(given, 3);
+            if (back.width != o.image.width || back.height != o.image.height || back.pixels != o.image.pixels)
+                fail("write_input's PNG does not decode to the output's pixels");
+        } else {
+            const std::string bytes = slurp(given, 64u << 20);
+            const std::string want = o.type == "f32" ? std::string(reinterpret_cast<const char*>(o.data.data()),
+                                                                   o.data.size() * sizeof(float))
+                                                     : o.encoded;
+            if (bytes != want) fail("write_input wrote other bytes than the output's " + o.type);
+        }
+        ::unlink(given.c_str());
+    }
     if (pixels > caps.pixels) fail("read_outputs decoded " + std::to_string(pixels) + " pixels");
 }
 
