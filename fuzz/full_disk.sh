@@ -143,15 +143,17 @@ bad_rubric "a key of another metric" "test 9 \('L01[^']*'\): compare has an unkn
 bad_rubric "a fraction for a whole number" "test 9 \('L01[^']*'\): compare\.\"pixel_tolerance\" must be a whole number, not a fraction" 'r["tests"][8]["compare"]["pixel_tolerance"]=8.5'
 bad_rubric "a threshold without its tolerance_note" "test 1 \('L01[^']*'\): compare gives the thresholds angle_deg, unit_tolerance but no tolerance_note" 'r["tests"][0]["compare"].pop("tolerance_note")'
 bad_rubric "an empty tolerance_note" "test 3 \('L01[^']*'\): compare gives the threshold tolerance but no tolerance_note" 'r["tests"][2]["compare"]["tolerance_note"]=" "'
+bad_rubric "partial credit without groups" "test 3 \('L01[^']*'\): compare.partial_credit is true without groups and a partial_credit_note" 'r["tests"][2]["compare"]["partial_credit"]=True'
 cp "$SRC/grader/rubrics/01-normalization-cubemap.json" "$RUBRIC"
 
 # The schema (grader/rubric_schema.cpp) against the code and the doc: its compare keys are the
-# ones the metrics and grading_grade.cpp name (tolerance_note is read by people only), and
+# ones the metrics and grading_grade.cpp name (tolerance_note and partial_credit_note are read by
+# people only, and load_rubric requires them), and
 # docs/grader.md holds its table as `bumplab_grader rubric-keys` prints it.
 checks=$((checks + 1))
 code_keys="$( { grep -ohE '(spec|cmp)\.(value|contains|at)\("[a-z_]+"' "$SRC"/grader/metrics.cpp "$SRC"/grader/metrics_geometry.cpp "$SRC"/grader/grading_grade.cpp
                 grep -ohE 'named_output\(spec, "[a-z_]+"' "$SRC"/grader/metrics_geometry.cpp; } | grep -oE '"[a-z_]+"' | tr -d '"' | grep -vx 'case\|compare' | sort -u)"
-schema_keys="$("$GRADER" rubric-keys | awk -F' [|] ' '$1 ~ /^[|] `compare`/ {print $2}' | tr -d '`' | grep -vx 'tolerance_note' | sort -u)"
+schema_keys="$("$GRADER" rubric-keys | awk -F' [|] ' '$1 ~ /^[|] `compare`/ {print $2}' | tr -d '`' | grep -vx 'tolerance_note\|partial_credit_note' | sort -u)"
 if [ "$code_keys" = "$schema_keys" ]; then pass "rubric schema: its compare keys are those the code reads ($(echo $schema_keys | wc -w))"
 else fail "rubric schema: compare keys read by the code but not in grader/rubric_schema.cpp: $(comm -23 <(echo "$code_keys") <(echo "$schema_keys") | tr '\n' ' ')/ listed there but read by no code: $(comm -13 <(echo "$code_keys") <(echo "$schema_keys") | tr '\n' ' ')"; fi
 checks=$((checks + 1))

@@ -140,6 +140,10 @@ std::vector<RubricTest> load_rubric(const Config& cfg, const LabInfo& lab) {
             check(cmp["distinctive_input"], schema::distinctive_input_keys(), "compare.distinctive_input", "distinctive_input");
         if (cmp.contains("hint_baseline") && !cmp.contains("failure_hint"))
             bad("compare.hint_baseline is given without a failure_hint (it says when the hint is given)");
+        if (cmp.value("partial_credit", false) == true &&
+            (!cmp.contains("groups") || cmp.value("partial_credit_note", std::string()).empty()))
+            bad("compare.partial_credit is true without groups and a partial_credit_note: partial credit is by "
+                "named groups only (compare.groups), and the note says why they are scored apart");
         if (const std::string f = schema::note_fault(cmp, *keys); !f.empty()) bad(f);
         RubricTest r;
         r.spec = t;

@@ -413,10 +413,25 @@ grader::Report grade(const Config& cfg, const Options& opt) {
             r.metrics = c.metrics;
             r.diagnostics = c.diagnostics;
             r.passed = c.passed;
-            // Partial credit by the fraction within tolerance, for numeric outputs only, and
-            // never for output the stubs give (all zero, all black): that is work not done.
-            const bool partial = cmp.value("partial_credit", true) && cmp.at("metric") != "image" && !c.stub_like;
-            r.score = c.passed ? t.points : partial ? std::floor(t.points * c.fraction * 100) / 100 : 0.0;
+            // A test passes or fails at its tolerance: the fraction of values within it is
+            // measured and shown, never scored (a real mistake that touches 1% of the values
+            // would cost 1% of the points). Partial credit only where the rubric asks for it
+            // ("partial_credit": true, with its partial_credit_note saying why), by the metric's
+            // named groups (the cube map's faces, the sphere's poles), each group all or nothing,
+            // and never for what the stubs give.
+            const bool partial = cmp.value("partial_credit", false) && !c.stub_like && !c.group_results.empty();
+            r.score = c.passed ? t.points : 0.0;
+            if (!c.passed && partial) {
+                std::size_t right = 0;
+                std::string wrong;
+                for (const auto& [name, ok] : c.group_results) {
+                    right += ok;
+                    if (!ok) wrong += (wrong.empty() ? "" : ", ") + name;
+                }
+                r.score = std::floor(t.points * double(right) / double(c.group_results.size()) * 100) / 100;
+                r.metrics.push_back("partial credit by group: " + std::to_string(right) + " of " +
+                                    std::to_string(c.group_results.size()) + " right; the points lost are " + wrong + "'s");
+            }
             r.verdict = c.passed ? "passed" : "failed";
             if (s_it->second.type == "png") {
                 r.renderer_student = student.outputs->renderer;

@@ -101,8 +101,9 @@ Comparison compare_vectors(const nlohmann::json& spec, const Output& st, const O
         for (const auto& [g, items] : members) {
             std::size_t good = 0;
             for (std::size_t i : items) good += ok[i];
-            if (good >= 0.99 * items.size()) continue;
             const std::string gname = g >= 0 && g < int(names.size()) ? names[g] : "group " + std::to_string(g);
+            c.group_results.emplace_back(gname, good >= spec.value("pass_fraction", 1.0) * double(items.size()));
+            if (good >= 0.99 * items.size()) continue;
             std::string d = gname + ": " + percent(double(good) / items.size()) + " within tolerance";
             if (dir >= 3) {
                 const auto [t, f] = best_rearrangement(s, r, items, cos_tol);

@@ -50,6 +50,10 @@ struct Comparison {
     bool stub_like = false;                // the output is what the stubs give (all zero, all
                                            // black, nothing): work not done, no partial credit
     bool identical = false;                // image metric: the two pictures, pixel for pixel
+    // With groups (compare.groups): each group's name and whether all of its items are within
+    // tolerance (at the test's pass_fraction), filled when the test fails; what a rubric's
+    // "partial_credit": true scores by.
+    std::vector<std::pair<std::string, bool>> group_results;
 };
 
 // The other outputs of the same two probe runs, for metrics that read more than one array

@@ -297,8 +297,9 @@ Comparison compare_tangents(const nlohmann::json& spec, const Output& st, const 
                 good += ok[i];
                 bad_values += !all_finite(&st.data[i * comps], comps) || length3(vec_at(st, i), 3) < zero_len;
             }
-            if (good >= 0.99 * items.size()) continue;
             const std::string gname = g >= 0 && g < int(names.size()) ? names[g] : "group " + std::to_string(g);
+            c.group_results.emplace_back(gname, good >= spec.value("pass_fraction", 1.0) * double(items.size()));
+            if (good >= 0.99 * items.size()) continue;
             std::string d = gname + ": " + percent(double(good) / items.size()) + " of " +
                             std::to_string(items.size()) + " right";
             if (bad_values) d += ", " + std::to_string(bad_values) + " NaN, infinite or zero";

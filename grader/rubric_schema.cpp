@@ -46,8 +46,11 @@ std::vector<Key> common_compare_keys() {
     };
 }
 
-const Key partial_credit = {"partial_credit", T::boolean, "true",
-                            "score by the fraction of items within tolerance when the test fails"};
+const Key partial_credit = {"partial_credit", T::boolean, "false",
+                            "a failed test scores by its groups (compare.groups), each all or nothing; "
+                            "otherwise a failed test scores 0 (needs groups and partial_credit_note)"};
+const Key partial_credit_note = {"partial_credit_note", T::string, "",
+                                 "why this test's groups are scored apart (required beside partial_credit: true)"};
 const Key distinctive_input = {
     "distinctive_input", T::object, "",
     "this test renders its baseline's case with one input changed (below)"};
@@ -71,12 +74,14 @@ std::map<std::string, std::vector<Key>> metric_keys() {
         groups,
         group_names,
         partial_credit,
+        partial_credit_note,
         distinctive_input,
     };
     m["scalars"] = {
         threshold("tolerance", T::number, "1e-4", "largest absolute difference of each value"),
         pass_fraction("the fraction of values that must be within tolerance to pass"),
         partial_credit,
+        partial_credit_note,
         distinctive_input,
     };
     m["texels"] = {
@@ -86,6 +91,7 @@ std::map<std::string, std::vector<Key>> metric_keys() {
          "the image is a cube map's six faces stacked (per-face diagnostics)"},
         pass_fraction("the fraction of texels that must be within lsb to pass"),
         partial_credit,
+        partial_credit_note,
         distinctive_input,
     };
     m["image"] = {
@@ -134,6 +140,7 @@ std::map<std::string, std::vector<Key>> metric_keys() {
         group_names,
         pass_fraction("the fraction of items that must be right to pass"),
         partial_credit,
+        partial_credit_note,
         distinctive_input,
     };
     m["mesh"] = {
@@ -151,6 +158,7 @@ std::map<std::string, std::vector<Key>> metric_keys() {
          "an output [radius, slices, stacks, error] of the reference (names a missing seam)"},
         pass_fraction("the fraction of each part that must be right to pass"),
         partial_credit,
+        partial_credit_note,
     };
     return m;
 }
