@@ -203,7 +203,8 @@ ProbeOutputs read_outputs(const std::string& dir, const untrusted::Caps& caps) {
             }
             out.items.emplace(name, std::move(o));
         } catch (const std::exception& ex) {
-            out.error = "output '" + untrusted::line(name, 200) + "': " + ex.what();
+            // The decoder's words may quote the file's bytes (a PNG chunk's type): cleaned.
+            out.error = "output '" + untrusted::line(name, 200) + "': " + untrusted::line(ex.what(), 600);
             out.items.clear();
             return out;
         }
@@ -215,7 +216,7 @@ ProbeOutputs read_outputs(const std::string& dir, const untrusted::Caps& caps) {
             o.mesh = mesh_from_arrays(name, out.items);
             o.encoded = bumplab::encode_gltf(*o.mesh, name);  // refuses what glTF cannot hold (w not +-1)
         } catch (const std::exception& ex) {
-            out.error = "output '" + name + "': " + ex.what();
+            out.error = "output '" + name + "': " + untrusted::line(ex.what(), 600);
             out.items.clear();
             return out;
         }
