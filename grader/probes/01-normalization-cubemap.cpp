@@ -29,6 +29,22 @@ void lab_probe(const probe::Case& c, probe::Writer& out) {
                                 std::fmod(k * 0.732051f, 1.0f));
         }
         units.push_back(glm::normalize(glm::vec3(3.0f, 1.5f, 0.9f)));  // the slide's example
+        if (c.params.value("agreeing", false)) {
+            // Only the vectors whose every component gets the same byte from floor(128 + 127 n),
+            // round(255 (n + 1) / 2) and floor(255 (n + 1) / 2), each at least 1e-3 from a
+            // byte's edge (in double, from the vector alone): where the conventions the grader
+            // accepts agree, a byte one off is a mistake, not a convention.
+            const auto agrees = [](double v) {
+                const double a = 128.0 + 127.0 * v, r = 127.5 * (v + 1.0) + 0.5, f = 127.5 * (v + 1.0);
+                const auto clear = [](double x) { return x - std::floor(x) > 1e-3 && std::ceil(x) - x > 1e-3; };
+                return clear(a) && clear(r) && clear(f) && std::floor(a) == std::floor(r) &&
+                       std::floor(a) == std::floor(f);
+            };
+            std::vector<glm::vec3> kept;
+            for (glm::vec3 u : units)
+                if (agrees(u.x) && agrees(u.y) && agrees(u.z)) kept.push_back(u);
+            units = kept;
+        }
         std::vector<glm::vec3> compressed, expanded, bytes;
         for (glm::vec3 u : units) {
             compressed.push_back(lab01::range_compress(u));
@@ -39,7 +55,12 @@ void lab_probe(const probe::Case& c, probe::Writer& out) {
         out.vec3s("expanded", expanded);
         out.vec3s("bytes", bytes);
     } else if (c.kind == "cubemap") {  // L01.T3: the faces, stacked
-        out.image("cubemap", bumplab::stack_cube_faces(lab01::normalization_cube_map(c.params.at("size"))));
+        std::array<bumplab::Image, 6> faces = lab01::normalization_cube_map(c.params.at("size"));
+        if (c.params.value("negate_z", false))  // every texel's z stored negated (byte 255 - b):
+            for (bumplab::Image& face : faces)  // a lookup then says the light is behind the surface
+                for (std::size_t k = 2; face.channels >= 3 && k < face.pixels.size(); k += std::size_t(face.channels))
+                    face.pixels[k] = std::uint8_t(255 - face.pixels[k]);
+        out.image("cubemap", bumplab::stack_cube_faces(faces));
     } else if (c.kind == "render") {  // L01.T4 and the whole lab
         probe::render_case(c, out);
     } else {
