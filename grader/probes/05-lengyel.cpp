@@ -84,6 +84,22 @@ bumplab::Mesh make_mesh(const nlohmann::json& p, std::vector<float>& groups) {
         groups.assign(m.positions.size(), 0.0f);
         append(m, height_field(0.0f, 1.0f, 10, 16, bumps, right));
         groups.resize(m.positions.size(), 1.0f);
+    } else if (shape == "overflow") {
+        // A sheet with three more triangles on vertices of their own whose sdir overflows to
+        // infinity in one component each (x, y, z): Q1 = 1e20 along one axis, Q2 = 0.01 along
+        // the next, (s1, t1) = (1e-19, 0), (s2, t2) = (0, 1): the determinant 1e-19, 1/det and
+        // the area 1e18 are all finite and not zero (|Q1 x Q2|^2 = 1e36 stays a float), but
+        // sdir = Q1 / s1 = 1e39 along Q1. No infinity may reach the sums.
+        m = height_field(-1.0f, 2.0f, 8, 8, bumps, [](float x, float y) { return glm::vec2(x, y); });
+        const glm::vec3 axes[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+        for (int k = 0; k < 3; ++k) {
+            const auto base = std::uint32_t(m.positions.size());
+            const glm::vec3 o(0.0f, 0.0f, 3.0f + float(k));
+            m.positions.insert(m.positions.end(), {o, o + 1e20f * axes[k], o + 0.01f * axes[(k + 1) % 3]});
+            m.normals.insert(m.normals.end(), 3, glm::normalize(glm::cross(axes[k], axes[(k + 1) % 3])));
+            m.texcoords.insert(m.texcoords.end(), {glm::vec2(0.0f), glm::vec2(1e-19f, 0.0f), glm::vec2(0.0f, 1.0f)});
+            m.indices.insert(m.indices.end(), {base, base + 1, base + 2});
+        }
     } else if (shape == "degenerate") {
         // A sheet with extra triangles that fix no direction: a repeated corner (no area, no
         // UV extent) and three corners of one row (one v: no UV determinant). Every vertex
@@ -165,14 +181,23 @@ void lab_probe(const probe::Case& c, probe::Writer& out) {
         std::vector<glm::vec3> normals;
         std::vector<glm::vec4> tangents;
         std::uniform_real_distribution<float> len(0.2f, 5.0f);
+        // "normal_length": [lo, hi]: n handed in with a random length in that range (the
+        // handout: normalize n first); "zero_b_every": k: every k-th b is zero, so the dot of
+        // the handedness rule is 0 and w must be +1 (w = dot(...) < 0 ? -1 : 1).
+        const bool scale_n = p.contains("normal_length");
+        std::uniform_real_distribution<float> n_len(scale_n ? p.at("normal_length").at(0).get<float>() : 1.0f,
+                                                    scale_n ? p.at("normal_length").at(1).get<float>() : 1.0f);
+        const int zero_b_every = p.value("zero_b_every", 0);
         for (int k = 0; k < p.value("count", 200); ++k) {
-            const glm::vec3 n = random_unit(rng);
+            glm::vec3 n = random_unit(rng);
             // t well away from n (its perpendicular part at least a fifth of it), any length.
             glm::vec3 t;
             do t = random_unit(rng);
             while (glm::length(glm::cross(t, n)) < 0.2f);
             t *= len(rng);
-            const glm::vec3 b = random_unit(rng) * len(rng);
+            glm::vec3 b = random_unit(rng) * len(rng);
+            if (scale_n) n *= n_len(rng);
+            if (zero_b_every > 0 && k % zero_b_every == 0) b = glm::vec3(0.0f);
             normals.push_back(n);
             tangents.push_back(lab05::vertex_tangent(n, t, b));
         }
@@ -182,8 +207,15 @@ void lab_probe(const probe::Case& c, probe::Writer& out) {
         std::vector<glm::vec3> normals;
         std::vector<glm::vec4> tangents;
         const std::vector<glm::vec3> axes = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {-1, 0, 0}, {0, -1, 0}, {0, 0, -1}};
-        for (int k = 0; k < 36; ++k) {
-            const glm::vec3 n = k < 6 ? axes[k] : random_unit(rng);
+        // "normals": the case's own normals (normalized here) in place of the axes and random
+        // ones: normals between the axes, where a fallback axis of (1, 1, 0) or (1, 0, 1)
+        // would be parallel to n.
+        std::vector<glm::vec3> given;
+        for (const auto& v : p.value("normals", nlohmann::json::array()))
+            given.push_back(glm::normalize(glm::vec3(v.at(0).get<float>(), v.at(1).get<float>(), v.at(2).get<float>())));
+        const int count = given.empty() ? 36 : int(given.size()) * 3;
+        for (int k = 0; k < count; ++k) {
+            const glm::vec3 n = !given.empty() ? given[std::size_t(k / 3)] : k < 6 ? axes[k] : random_unit(rng);
             const glm::vec3 t = k % 3 == 0 ? glm::vec3(0.0f) : n * (k % 3 == 1 ? 2.5f : -0.01f);
             normals.push_back(n);
             tangents.push_back(lab05::vertex_tangent(n, t, random_unit(rng)));

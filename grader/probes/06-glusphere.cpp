@@ -1,6 +1,7 @@
 // Lab 06's probe: what the grader asks of the lab's code (see grader/probe.hpp). The sphere
 // cases build SphereArgs themselves from valid arguments, so L06.T2-T4 do not hang on L06.T1.
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "framework/error.hpp"
@@ -78,6 +79,12 @@ void lab_probe(const probe::Case& c, probe::Writer& out) {
             if (k % 7 == 3) w = -w;
             if (k % 11 == 5) t2 = glm::vec3(0.0f);
             if (k % 13 == 6) t2 = glm::vec3(std::nanf(""));
+            // "one_component": the 13th ones are non-finite in one component only (x, y, z in
+            // turn; NaN, then infinity), so a finiteness test must look at all three.
+            if (k % 13 == 6 && p.value("one_component", false)) {
+                t2 = std::cos(ang) * t + std::sin(ang) * bt;
+                t2[int(k / 13) % 3] = k < 40 ? std::nanf("") : std::numeric_limits<float>::infinity();
+            }
             if (k % 5 == 4) {
                 const float tilt = glm::radians(20.0f);
                 b.normals[k] = std::cos(tilt) * n + std::sin(tilt) * t;
