@@ -44,6 +44,11 @@ void lab_probe(const probe::Case& c, probe::Writer& out) {
             for (glm::vec3 u : units)
                 if (agrees(u.x) && agrees(u.y) && agrees(u.z)) kept.push_back(u);
             units = kept;
+            // And components past [-1, 1], where every convention clamps to the same 0 or 255
+            // (1.0118: floor(128 + 127 n) is 256, one past the last byte).
+            units.emplace_back(1.5f, -1.5f, 1.0118f);
+            units.emplace_back(-1.0118f, 2.0f, -3.0f);
+            units.emplace_back(1.2f, 1.0118f, -1.2f);
         }
         std::vector<glm::vec3> compressed, expanded, bytes;
         for (glm::vec3 u : units) {
