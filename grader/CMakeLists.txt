@@ -42,7 +42,7 @@ set(pch_dir ${CMAKE_BINARY_DIR}/grader/pch)
 add_custom_command(OUTPUT ${pch_dir}/student_pch.hpp.gch
   COMMAND ${CMAKE_COMMAND} -E make_directory ${pch_dir}
   COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/student_pch.hpp ${pch_dir}/student_pch.hpp
-  COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -O1 -fPIC -I${CMAKE_SOURCE_DIR} -I${CMAKE_SOURCE_DIR}/scenes
+  COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -O1 -D_GLIBCXX_ASSERTIONS -fPIC -I${CMAKE_SOURCE_DIR} -I${CMAKE_SOURCE_DIR}/scenes
           -x c++-header ${pch_dir}/student_pch.hpp -o ${pch_dir}/student_pch.hpp.gch
   DEPENDS student_pch.hpp ${CMAKE_SOURCE_DIR}/framework/error.hpp ${CMAKE_SOURCE_DIR}/framework/image.hpp
           ${CMAKE_SOURCE_DIR}/framework/mesh.hpp

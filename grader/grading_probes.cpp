@@ -138,6 +138,11 @@ ProbeRun finish_probe(const ProbeJob& job, const grader::RunResult& r, const gra
     }
     if (r.verdict != grader::Verdict::ok) {
         pr.verdict = grader::describe(r, lim);
+        // libstdc++'s checks (the students' code is compiled with _GLIBCXX_ASSERTIONS): an
+        // index past the end of a vector, an image's pixels among them.
+        if (r.verdict == grader::Verdict::crashed && r.signal == SIGABRT &&
+            r.output.find("__n < this->size()") != std::string::npos)
+            pr.verdict = "your code read or wrote past the end of an array (an index out of range: a loop one too long?)";
         if (r.verdict == grader::Verdict::failed_exit && r.exit_code == 3)
             pr.verdict = r.output.find("shader compile error") != std::string::npos
                              ? "compile error: a shader does not compile"

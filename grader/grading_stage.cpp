@@ -151,7 +151,11 @@ Stage stage_and_compile(const Config& cfg, const std::vector<LabInfo>& labs, con
         const std::string cxx = cfg.cxx.rfind("/usr/", 0) == 0
                                     ? cfg.cxx
                                     : view.file("bin/" + fs::path(cfg.cxx).filename().string(), cfg.cxx);
-        std::vector<std::string> cmd = {cxx, "-std=c++17", "-O1", "-fPIC", "-shared", "-fdiagnostics-color=never"};
+        // _GLIBCXX_ASSERTIONS: an index past a vector's end (a loop one too long writing past
+        // an image's pixels) stops the code, named, instead of writing over something no test
+        // reads. The precompiled header is built with it too (grader/CMakeLists.txt).
+        std::vector<std::string> cmd = {cxx, "-std=c++17", "-O1", "-D_GLIBCXX_ASSERTIONS", "-fPIC", "-shared",
+                                        "-fdiagnostics-color=never"};
         cmd.insert(cmd.end(), cfg.link_flags.begin(), cfg.link_flags.end());
         // The precompiled common headers (grader/student_pch.hpp); -Winvalid-pch says so if
         // GCC cannot use them, and the compile goes on without.
