@@ -139,27 +139,10 @@ if(fuzzers_off STREQUAL "")
     target_link_options(fuzz_${format} PRIVATE -fsanitize=fuzzer)
   endforeach()
 
-  # The grader's trust boundary: untrusted.cpp and outputs.cpp, and from grading_probes.cpp
-  # parse_batch_status, read_batch_status and read_log, copied out of it at configure time
-  # into BUILD/batch_status_readers.cpp (the rest of that file, probe views, runs and the
-  # reference cache, would need most of the grader). Where that file no longer holds them
-  # (moved beside the other readers), nothing is copied.
+  # The grader's trust boundary: untrusted.cpp (every reader of what a child leaves, the
+  # batch statuses and logs among them) and outputs.cpp.
   find_package(ZLIB REQUIRED)
-  set(probes_cpp ${SRC}/grader/grading_probes.cpp)
-  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${probes_cpp})
-  file(READ ${probes_cpp} probes_text)
-  string(FIND "${probes_text}" "std::optional<BatchStatus> parse_batch_status(" from)
-  string(FIND "${probes_text}" "std::string renderer_identity(" to)
-  set(readers_cpp "")
-  if(from GREATER -1 AND to GREATER from)
-    math(EXPR length "${to} - ${from}")
-    string(SUBSTRING "${probes_text}" ${from} ${length} readers)
-    set(readers_cpp ${CMAKE_BINARY_DIR}/batch_status_readers.cpp)
-    file(WRITE ${readers_cpp}.new "// Copied from grader/grading_probes.cpp by fuzz/CMakeLists.txt: do not edit.\n"
-      "#include \"grader/grading.hpp\"\n\nnamespace grader {\n\n${readers}}  // namespace grader\n")
-    file(COPY_FILE ${readers_cpp}.new ${readers_cpp} ONLY_IF_DIFFERENT)
-  endif()
-  add_library(san_grader_read STATIC ${SRC}/grader/untrusted.cpp ${SRC}/grader/outputs.cpp ${readers_cpp})
+  add_library(san_grader_read STATIC ${SRC}/grader/untrusted.cpp ${SRC}/grader/outputs.cpp)
   target_link_libraries(san_grader_read PUBLIC san_core)
   target_compile_options(san_grader_read PRIVATE ${instrument})
   add_executable(fuzz_run_folder fuzz_run_folder.cpp)

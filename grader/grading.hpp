@@ -274,21 +274,6 @@ ProbeRun run_probe(const Config& cfg, const LabInfo& lab, const json& case_spec,
 void run_batch(const Config& cfg, const std::vector<ProbeJob>& jobs, Prefetched& done,
                std::mutex& mutex, std::size_t gate = SIZE_MAX);
 
-// A batch case's status.json (grader/probe_main.cpp writes it; the case's process, which ran
-// the lab's code, could have rewritten it): every field of the type and range it must have, or
-// nothing, and then the case runs again on its own.
-struct BatchStatus {
-    int exit_code = -1, signal = 0;
-    double wall_seconds = 0;
-    bool wall_timeout = false;
-};
-std::optional<BatchStatus> parse_batch_status(const std::string& text);
-// RUN_DIR/status.json through untrusted::read (4 KiB at most).
-std::optional<BatchStatus> read_batch_status(const fs::path& run_dir);
-// The head and tail of RUN_DIR/log.txt (untrusted::head_tail); what the grader did not read,
-// and why, when it is not a regular file.
-std::string read_log(const fs::path& run_dir, std::size_t keep);
-
 std::string renderer_identity(const Config& cfg);
 
 // What else makes a lab's reference outputs, besides the solution's files: the probe (the

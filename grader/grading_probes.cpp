@@ -316,50 +316,6 @@ void run_batch(const Config& cfg, const std::vector<ProbeJob>& jobs, Prefetched&
     }
 }
 
-std::optional<BatchStatus> parse_batch_status(const std::string& text) {
-    const json st = json::parse(text, nullptr, false);
-    if (st.is_discarded() || !st.is_object()) return std::nullopt;
-    BatchStatus s;
-    auto integer = [&](const char* key, int fallback, int lo, int hi) -> std::optional<int> {
-        if (!st.contains(key)) return fallback;
-        const json& v = st.at(key);
-        if (!v.is_number_integer() || v.get<long long>() < lo || v.get<long long>() > hi) return std::nullopt;
-        return int(v.get<long long>());
-    };
-    const auto exit_code = integer("exit_code", -1, -1, 255), signal = integer("signal", 0, 0, 64);
-    if (!exit_code || !signal) return std::nullopt;
-    s.exit_code = *exit_code, s.signal = *signal;
-    if (st.contains("wall_seconds")) {
-        const json& w = st.at("wall_seconds");
-        if (!w.is_number() || !(w.get<double>() >= 0 && w.get<double>() < 1e6)) return std::nullopt;
-        s.wall_seconds = w.get<double>();
-    }
-    if (st.contains("wall_timeout")) {
-        if (!st.at("wall_timeout").is_boolean()) return std::nullopt;
-        s.wall_timeout = st.at("wall_timeout").get<bool>();
-    }
-    if (s.exit_code == 126 || (s.exit_code < 0 && s.signal == 0)) return std::nullopt;  // the child could not set up
-    return s;
-}
-
-std::optional<BatchStatus> read_batch_status(const fs::path& run_dir) {
-    try {
-        const auto text = untrusted::read_if_present(run_dir, "status.json", untrusted::Caps{}.status_bytes);
-        if (!text) return std::nullopt;
-        return parse_batch_status(*text);
-    } catch (const untrusted::Refused&) {
-        return std::nullopt;
-    }
-}
-
-std::string read_log(const fs::path& run_dir, std::size_t keep) {
-    try {
-        return untrusted::head_tail(run_dir, "log.txt", keep);
-    } catch (const untrusted::Refused& e) {
-        return std::string("(the grader did not read the log: ") + e.what() + ")";
-    }
-}
-
 std::string renderer_identity(const Config& cfg) {
     static std::mutex mutex;  // asked beside the compiles; the labs' threads read it later
     static std::string id;

@@ -100,7 +100,7 @@ Comparison compare_tangents(const nlohmann::json& spec, const Output& st, const 
     const double zero_len = std::max(1e-6 * scale, 1e-12);
 
     std::size_t within = 0, nonfinite = 0, zero = 0, negated = 0, swapped = 0, not_unit = 0, not_orth = 0,
-                w_flipped = 0, w_bad = 0, w_zero = 0, w_always_plus = 0, wrong_length = 0;
+                w_flipped = 0, w_bad = 0, w_zero = 0, zero_wrong = 0, w_always_plus = 0, wrong_length = 0;
     double worst_deg = 0, worst_dot = 0, min_len = 1e300, max_len = 0;
     std::vector<char> ok(n, 0), wrong_dir(n, 0);
     std::size_t angles_measured = 0, dots_measured = 0;
@@ -113,6 +113,8 @@ Comparison compare_tangents(const nlohmann::json& spec, const Output& st, const 
         const Vec s = vec_at(st, i), r = vec_at(ref, i);
         const double len = length3(s, 3), rlen = length3(r, 3);
         if (len < zero_len) ++zero;
+        // A zero tangent is a mistake only where the reference's is not zero too.
+        if (len < zero_len && !(match && rlen < zero_len)) ++zero_wrong;
         bool d_ok = true;
         if (match) {
             if (rlen < zero_len) {
@@ -195,7 +197,8 @@ Comparison compare_tangents(const nlohmann::json& spec, const Output& st, const 
         stub_output(c, "all tangents are zero: the stub is still in place (the TODO is not done)");
         return c;
     }
-    if (zero > 0) c.diagnostics.push_back(std::to_string(zero) + " of " + N + " tangents are zero vectors");
+    if (zero_wrong > 0)
+        c.diagnostics.push_back(std::to_string(zero_wrong) + " of " + N + " tangents are zero vectors where the reference's are not");
     if (negated > 0.1 * fn)
         c.diagnostics.push_back("tangents are the negation of the reference on " + percent(negated / fn) + " of " + what +
                                 " (a sign flipped: the determinant, the order of the edges, or T along -s)");

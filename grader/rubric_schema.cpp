@@ -305,8 +305,8 @@ const std::vector<std::string>& metrics() {
 
 std::string fault(const nlohmann::json& o, const std::vector<Key>& keys, const std::string& at,
                   const std::string& owner) {
-    for (const auto& [name, value] : o.items()) {
-        (void)value;
+    for (const auto& item : o.items()) {
+        const std::string name = item.key();  // a plain variable: clang (C++17) captures no structured binding
         const bool known =
             std::any_of(keys.begin(), keys.end(), [&](const Key& k) { return name == k.name; });
         if (!known)

@@ -99,3 +99,22 @@ struct Caps {
 };
 
 }  // namespace grader::untrusted
+
+namespace grader {
+
+// A batch case's status.json (grader/probe_main.cpp writes it; the case's process, which ran
+// the lab's code, could have rewritten it): every field of the type and range it must have, or
+// nothing, and then the case runs again on its own.
+struct BatchStatus {
+    int exit_code = -1, signal = 0;
+    double wall_seconds = 0;
+    bool wall_timeout = false;
+};
+std::optional<BatchStatus> parse_batch_status(const std::string& text);
+// RUN_DIR/status.json through untrusted::read (4 KiB at most).
+std::optional<BatchStatus> read_batch_status(const std::filesystem::path& run_dir);
+// The head and tail of RUN_DIR/log.txt (untrusted::head_tail); what the grader did not read,
+// and why, when it is not a regular file.
+std::string read_log(const std::filesystem::path& run_dir, std::size_t keep);
+
+}  // namespace grader
