@@ -60,7 +60,12 @@ ProbeStage stage_probe(const Config& cfg, const std::vector<ProbeJob>& jobs, std
         fs::remove_all(job.dir);
         const std::string run = v.writable("run/" + std::to_string(k), job.dir);
         // The folders above a run folder: passable, not listable, by a fallback student uid.
-        chmod(job.dir.parent_path().c_str(), 0711), chmod(job.dir.parent_path().parent_path().c_str(), 0711);
+        // Only the grading's own (SCRATCH/runs/LAB and SCRATCH/runs): a run folder elsewhere
+        // (calibrate's, in TMPDIR) would have had /tmp itself made 0711, its sticky bit gone.
+        for (fs::path up = job.dir.parent_path(); !scratch.root.empty() && up != scratch.root &&
+                                                  up.string().rfind(scratch.root.string() + "/", 0) == 0;
+             up = up.parent_path())
+            chmod(up.c_str(), 0711);
         fs::create_directories(job.dir / "out");
         json inputs = json::object();
         for (const auto& [name, file] : job.inputs) {
