@@ -218,6 +218,7 @@ Comparison compare_texels(const nlohmann::json& spec, const Output& st, const Ou
         return c;
     }
     std::size_t within = 0, black = 0, off_by_one = 0, off_by_more = 0;
+    std::size_t can_rise = 0, rose = 0, can_fall = 0, fell = 0;
     std::array<std::size_t, 8> inverted{};  // by mask of the channels inverted (1 red, 2 green, 4 blue)
     const std::size_t n = std::size_t(s.width) * s.height;
     for (int y = 0; y < s.height; ++y)
@@ -229,6 +230,11 @@ Comparison compare_texels(const nlohmann::json& spec, const Output& st, const Ou
             const std::uint8_t* sp = s.at(x, y);
             const std::uint8_t* rp = r.at(x, y);
             black += sp[0] == 0 && sp[1] == 0 && sp[2] == 0;
+            for (int k = 0; k < 3; ++k) {  // bytes that an offset of +1 (-1) could move, and those it did
+                const int diff = int(sp[k]) - int(rp[k]);
+                if (rp[k] < 255) ++can_rise, rose += diff == 1;
+                if (rp[k] > 0) ++can_fall, fell += diff == -1;
+            }
             for (int mask = 1; mask < 8; ++mask) {
                 bool match = true;
                 for (int k = 0; k < 3; ++k) {
@@ -243,6 +249,17 @@ Comparison compare_texels(const nlohmann::json& spec, const Output& st, const Ou
     c.passed = c.fraction >= spec.value("pass_fraction", 1.0);
     c.metrics.push_back(percent(c.fraction) + " of " + std::to_string(n) + " texels within " +
                         std::to_string(lsb) + " of the reference's bytes");
+    // The byte tolerance is for rounding conventions, which differ on some bytes only (floor or
+    // round of 128 + 127 n: about half; 255 (n + 1) / 2: the flat texels' x and y). Every byte
+    // one too high (or low) is an offset in the formula, not a convention.
+    const bool risen = 3 * n > 0 && can_rise > 3 * n / 2 && rose >= 0.99 * double(can_rise);
+    const bool fallen = 3 * n > 0 && can_fall > 3 * n / 2 && fell >= 0.99 * double(can_fall);
+    if (lsb >= 1 && (risen || fallen)) {
+        c.passed = false;
+        c.diagnostics.push_back(std::string("every byte is one ") + (risen ? "too high" : "too low") +
+                                ": an offset in the byte formula floor(128 + 127 n) (a rounding convention moves some bytes, never all)");
+        return c;
+    }
     // The rounding hint only when rounding is all that differs: no texel off by more than 1.
     if (off_by_one > 0.1 * n && off_by_more == 0)
         c.diagnostics.push_back(percent(double(off_by_one) / n) +
