@@ -492,6 +492,7 @@ void set_checked_file_callbacks(Loader& loader) {
 }
 
 
+
 // How deeply the JSON of a .gltf (or of a .glb's JSON chunk) nests arrays and objects,
 // counted outside strings, stopping at `limit` + 1. tinygltf (and the JSON parser under it)
 // recurse once per level: a 600 KB file of 300000 nested brackets in "extras" overflowed the
@@ -507,22 +508,7 @@ std::size_t json_depth(const std::string& path, bool binary, std::size_t limit) 
         begin = 20;
         end = std::min<std::size_t>(bytes.size(), begin + length);
     }
-    std::size_t depth = 0, deepest = 0;
-    bool in_string = false;
-    for (std::size_t i = begin; i < end && deepest <= limit; ++i) {
-        const char c = bytes[i];
-        if (in_string) {
-            if (c == '\\') ++i;
-            else if (c == '"') in_string = false;
-        } else if (c == '"') {
-            in_string = true;
-        } else if (c == '[' || c == '{') {
-            deepest = std::max(deepest, ++depth);
-        } else if ((c == ']' || c == '}') && depth > 0) {
-            --depth;
-        }
-    }
-    return deepest;
+    return json_nesting(std::string_view(bytes).substr(begin, end - begin), limit);
 }
 constexpr std::size_t kMaxJsonDepth = 64;
 
@@ -765,6 +751,25 @@ void write_gltf(const std::string& path, const Mesh& mesh) {
                     "name the output FILE.gltf");
     const std::string text = encode_gltf(mesh, path);
     write_file_atomic(path, text.data(), text.size());
+}
+
+std::size_t json_nesting(std::string_view text, std::size_t limit) {
+    std::size_t depth = 0, deepest = 0;
+    bool in_string = false;
+    for (std::size_t i = 0; i < text.size() && deepest <= limit; ++i) {
+        const char c = text[i];
+        if (in_string) {
+            if (c == '\\') ++i;
+            else if (c == '"') in_string = false;
+        } else if (c == '"') {
+            in_string = true;
+        } else if (c == '[' || c == '{') {
+            deepest = std::max(deepest, ++depth);
+        } else if ((c == ']' || c == '}') && depth > 0) {
+            --depth;
+        }
+    }
+    return deepest;
 }
 
 }  // namespace bumplab

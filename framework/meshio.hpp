@@ -34,6 +34,7 @@
 // one, or a tangent w other than +1 or -1, is an Error. The bytes depend only on the mesh.
 #pragma once
 #include <string>
+#include <string_view>
 
 #include "framework/mesh.hpp"
 
@@ -50,6 +51,10 @@ Mesh read_mesh(const std::string& path);  // by extension, case-insensitive: .ob
 // image's top row belongs at t = 1. Its colours are tangent-space normals with +y along the
 // bitangent, as the labs' normal maps. InputError as read_gltf for an unreadable file.
 std::string normal_texture_file(const std::string& path);
+
+// How deeply JSON text nests its arrays and objects (strings skipped), counting stops past
+// `limit`: a parser that recurses per level is given text of a depth it can take.
+std::size_t json_nesting(std::string_view text, std::size_t limit);
 
 // The .gltf text write_gltf writes; `path` only names the mesh in error messages.
 std::string encode_gltf(const Mesh& mesh, const std::string& path = "mesh");

@@ -35,27 +35,6 @@ std::string renderer_field(const nlohmann::json& r, const char* key) {
     return out;
 }
 
-// How deeply the JSON text nests its arrays and objects (strings skipped): the parser keeps a
-// stack of that depth, so a megabyte of '[' is refused before it is parsed.
-int nesting(const std::string& s) {
-    int depth = 0, deepest = 0;
-    bool in_string = false;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        const char c = s[i];
-        if (in_string) {
-            if (c == '\\') ++i;
-            else if (c == '"') in_string = false;
-        } else if (c == '"') {
-            in_string = true;
-        } else if (c == '[' || c == '{') {
-            deepest = std::max(deepest, ++depth);
-        } else if (c == ']' || c == '}') {
-            --depth;
-        }
-    }
-    return deepest;
-}
-
 const nlohmann::json& field(const nlohmann::json& e, const char* key) {
     if (!e.contains(key)) throw bumplab::Error(std::string("has no \"") + key + "\"");
     return e.at(key);
@@ -119,7 +98,8 @@ ProbeOutputs read_outputs(const std::string& dir, const untrusted::Caps& caps) {
         out.error = "the probe wrote no manifest.json (did the code exit early?)";
         return out;
     }
-    if (nesting(*text) > 16) {
+    // The parser keeps a stack of that depth: a megabyte of '[' is refused before it is parsed.
+    if (bumplab::json_nesting(*text, 16) > 16) {
         out.error = "manifest.json nests its values more than 16 deep";
         return out;
     }
