@@ -97,6 +97,8 @@ std::string fmt(double v) {
     return s.str();
 }
 
+std::string summary_of(const Report& r, bool for_student);  // below
+
 }  // namespace
 
 Report cleaned(const Report& raw) {
@@ -138,7 +140,7 @@ std::string results_json(const Report& raw) {
     nlohmann::json j;
     j["score"] = total(r, false);
     j["execution_time"] = r.execution_time;
-    std::string output = summary_text(r, true);
+    std::string output = summary_of(r, true);  // r is cleaned already: not twice
     j["output"] = output;
     j["visibility"] = "visible";
     j["stdout_visibility"] = "hidden";
@@ -163,8 +165,10 @@ std::string results_json(const Report& raw) {
     return j.dump(2) + "\n";
 }
 
-std::string summary_text(const Report& raw, bool for_student) {
-    const Report r = cleaned(raw);
+namespace {
+
+// The summary of a report already cleaned (results_json's "output", summary_text).
+std::string summary_of(const Report& r, bool for_student) {
     std::ostringstream s;
     s << r.title << ": " << fmt(total(r, false)) << " / " << fmt(total(r, true)) << " points\n";
     std::map<std::string, std::pair<double, double>> per_lab;
@@ -200,6 +204,10 @@ std::string summary_text(const Report& raw, bool for_student) {
     }
     return s.str();
 }
+
+}  // namespace
+
+std::string summary_text(const Report& raw, bool for_student) { return summary_of(cleaned(raw), for_student); }
 
 std::string report_html(const Report& raw, const std::string& out_dir) {
     const Report r = cleaned(raw);
