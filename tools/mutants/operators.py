@@ -426,6 +426,17 @@ def op_loop(toks, k, line):
             Mutant(t.line, "LOOP", toks[a].col, toks[b].end, bound + " + 1")]
 
 
+def swap_first_two(toks, open_at, line, line_no, out):
+    """The first two arguments of the call or braces opening at toks[open_at], exchanged (SWAP)."""
+    args = call_args(toks, open_at)
+    if args and len(args) >= 2:
+        (a0, a1), (b0, b1) = args[0], args[1]
+        ta, tb = line[toks[a0].col:toks[a1].end], line[toks[b0].col:toks[b1].end]
+        if ta != tb:
+            out.append(Mutant(line_no, "SWAP", toks[a0].col, toks[b1].end,
+                              tb + line[toks[a1].end:toks[b0].col] + ta))
+
+
 def op_swap(toks, k, line):
     """SWAP: the first two arguments of cross, mix, pow, atan2, min, max, ... exchanged; the
     first two components of a vector constructor or a braced {a, b, c}; the operands of a
@@ -434,24 +445,12 @@ def op_swap(toks, k, line):
     out = []
     if t.kind == "ident" and k + 1 < len(toks) and toks[k + 1].text == "(" and \
             (t.text in SWAP_CALLS or t.text in VECTORS):
-        args = call_args(toks, k + 1)
-        if args and len(args) >= 2:
-            (a0, a1), (b0, b1) = args[0], args[1]
-            ta, tb = line[toks[a0].col:toks[a1].end], line[toks[b0].col:toks[b1].end]
-            if ta != tb:
-                out.append(Mutant(t.line, "SWAP", toks[a0].col, toks[b1].end,
-                                  tb + line[toks[a1].end:toks[b0].col] + ta))
+        swap_first_two(toks, k + 1, line, t.line, out)
     if t.text in MIN_MAX and k + 1 < len(toks) and toks[k + 1].text == "(" and \
             not (k >= 1 and toks[k - 1].text == "."):
         out.append(Mutant(t.line, "SWAP", t.col, t.end, MIN_MAX[t.text]))
     if t.text == "{" and k >= 1 and toks[k - 1].text in ("=", "return", "(", ","):
-        args = call_args(toks, k)
-        if args and len(args) >= 2:
-            (a0, a1), (b0, b1) = args[0], args[1]
-            ta, tb = line[toks[a0].col:toks[a1].end], line[toks[b0].col:toks[b1].end]
-            if ta != tb:
-                out.append(Mutant(t.line, "SWAP", toks[a0].col, toks[b1].end,
-                                  tb + line[toks[a1].end:toks[b0].col] + ta))
+        swap_first_two(toks, k, line, t.line, out)
     if t.text in ("-", "/") and not is_unary(toks, k):
         a = simple_operand_before(toks, k)
         b = simple_operand_after(toks, k)
