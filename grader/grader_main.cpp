@@ -173,7 +173,9 @@ int grade_and_report(Work& w, Options& opt, bool check) {
     const Timings& timings = w.timings;
     const json t = {{"seconds", timings.seconds}, {"total", report.execution_time + since(report_start)},
                     {"probe_batches", timings.batches}, {"cases_in_batches", timings.cases_in_batches},
-                    {"cases_alone", timings.cases_alone}, {"jobs", opt.jobs}};
+                    {"cases_alone", timings.cases_alone}, {"cases_reused", timings.cases_reused},
+                    {"cases_stored", timings.cases_stored}, {"compiles_reused", timings.compiles_reused},
+                    {"jobs", opt.jobs}};
     write_text(fs::path(opt.out) / "timings.json", t.dump(2) + "\n");
     for (const auto& r : report.tests)
         if (r.verdict.rfind("grader error", 0) == 0) return 3;

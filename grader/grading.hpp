@@ -41,6 +41,7 @@
 #include "grader/metrics.hpp"
 #include "grader/outputs.hpp"
 #include "grader/grading_plan.hpp"
+#include "grader/grading_store.hpp"
 #include "grader/isolation/isolation.hpp"
 #include "grader/report.hpp"
 #include "grader/untrusted.hpp"
@@ -88,6 +89,7 @@ struct Settings {
     double probe_cpu = 0, probe_wall = 0, probe_memory_mib = 0;
     bool keep_work = false;       // BUMPLAB_KEEP_WORK=1: the scratch folder and the views kept
     std::string reference_cache;  // BUMPLAB_REFERENCE_CACHE: another cache folder (the bench's cold one)
+    std::string run_store;        // BUMPLAB_RUN_STORE: another folder for the stored runs, or "off"
     bool views = true;            // BUMPLAB_VIEWS=0: every render case a run of its own (test_views.py)
     std::string grade_submission, grade_out;  // BUMPLAB_GRADE_SUBMISSION, BUMPLAB_GRADE_OUT (grade-batch)
 };
@@ -101,6 +103,7 @@ struct Timings {
     std::mutex mutex;
     std::map<std::string, double> seconds;  // "unpack", "compile", "lab 01", "report", ...
     int batches = 0, cases_in_batches = 0, cases_alone = 0;
+    int cases_stored = 0, cases_reused = 0, compiles_reused = 0;  // the stored runs (grading_store.hpp)
     void add(const std::string& stage, double s) {
         std::lock_guard<std::mutex> lock(mutex);
         seconds[stage] += s;
@@ -126,6 +129,9 @@ struct Work {
     std::mutex identity_mutex{};
     std::string renderer{};
     std::map<std::string, std::string> builds{};
+    std::map<std::string, std::string> digests{};  // file -> its SHA-256 (file_digest)
+    // The stored runs (grading_store.hpp), opened by grade(); off for the self-check.
+    std::shared_ptr<const RunStore> store = std::make_shared<const RunStore>(RunStore::off("not opened"));
 
     fs::path next_view(const std::string& what) { return root / "views" / (what + "-" + std::to_string(views++)); }
     std::unique_ptr<View> view(const std::string& what) { return sandbox.view(next_view(what)); }
@@ -276,6 +282,11 @@ ProbeRun run_probe(Work& w, const LabInfo& lab, const json& case_spec, const std
 void run_batch(Work& w, const std::vector<ProbeJob>& jobs, Prefetched& done,
                std::mutex& mutex, std::size_t gate = SIZE_MAX);
 
+// How a batch's case ended, from what its run folder holds (status.json, log.txt): none when
+// the status is missing or malformed, or the folder is past its quota (a case not run, which
+// runs again on its own).
+std::optional<grader::RunResult> batch_result(const Work& w, const ProbeJob& job);
+
 std::string renderer_identity(Work& w);
 
 // What else makes a lab's reference outputs, besides the solution's files: the probe (the
@@ -284,6 +295,32 @@ std::string renderer_identity(Work& w);
 // textures), as a hash. A course that edits a scene or the framework gets new references, not
 // a cache entry that the students' renders, made by the new probe, no longer match.
 std::string build_identity(Work& w, const LabInfo& lab);
+
+struct Options;
+
+// --- the stored runs (docs/grader.md, "Stored runs"; the store itself is grading_store.hpp) --
+
+// The store a grading uses: BUMPLAB_RUN_STORE's folder, or build/grader/run-store; off for the
+// self-check, with BUMPLAB_RUN_STORE=off, and where the sandbox leaves student code the
+// grader's own reach (direct, or the Linux sandbox without the jail and not as root).
+std::shared_ptr<const RunStore> open_store(const Work& w, const Options& opt);
+// A file's SHA-256, read once per grading (the libraries the probes load).
+std::string file_digest(Work& w, const fs::path& file);
+// What the grader's own executable is (FNV of its bytes, once per grading): its code decides
+// what a probe is given and how a case's folder is laid out.
+std::string grader_identity(Work& w);
+// The key of a probe run of the submission's (its code, or the reference's code on its data):
+// the grader, the renderer, the probe and what it loads and reads (build_identity), the
+// sandbox and the limits, the case, its inputs' bytes, the lab folder's files and the bytes of
+// every lab library it loads. "" for a run of the reference's own (the reference cache keeps
+// those) and where the store is off.
+std::string run_key(Work& w, const ProbeJob& job);
+// Before a batch runs: its cases whose run is stored are copied into their folders, put in
+// `done` as the batch would have, and taken out of `jobs` (`gate` moved to match).
+void take_stored(Work& w, std::vector<ProbeJob>& jobs, std::size_t& gate, Prefetched& done, std::mutex& mutex);
+// After it: each of its cases that ended by itself (an exit or a crash: not a limit, which
+// the machine's load decides) is stored, when its folder is a plain tree.
+void store_runs(Work& w, const std::vector<ProbeJob>& jobs, const Prefetched& done, std::mutex& mutex);
 
 // --- grading ---------------------------------------------------------------------------------
 

@@ -400,7 +400,9 @@ void LabGrading::run_wave(const std::vector<std::size_t>& todo, std::vector<Test
     // cases are not in `done`, and each runs again on its own.
     parallel_for(batches.size(), jobs, [&](std::size_t k) {
         try {
+            take_stored(w, batches[k], gates[k], done, mutex);  // the cases whose run is stored (grading_stored.cpp)
             run_batch(w, batches[k], done, mutex, gates[k]);
+            store_runs(w, batches[k], done, mutex);
         } catch (const std::exception& e) {
             std::cerr << "bumplab_grader: a batch of " << lab.folder << " failed (" << untrusted::line(e.what())
                       << "); its cases run alone\n";
@@ -472,6 +474,7 @@ grader::Report grade(Work& w, const Options& opt) {
     std::vector<LabInfo> labs;
     for (const auto& lab : cfg.labs)
         if (selected(opt, lab)) labs.push_back(lab);
+    w.store = open_store(w, opt);  // the stored runs: compiles and probe runs (grading_stored.cpp)
     const Stage st = stage_and_compile(w, labs, fs::absolute(opt.submission), w.root, std::max(1, opt.jobs),
                                        opt.shipped_reference.empty());
     w.timings.add("compile", since(start));

@@ -282,6 +282,22 @@ private:
 
 }  // namespace
 
+// status.json and log.txt come from the batch's process, which ran the lab's code: untrusted,
+// and read as such (untrusted::read: no link followed, no FIFO opened, sizes capped).
+std::optional<grader::RunResult> batch_result(const Work& w, const ProbeJob& job) {
+    const std::optional<BatchStatus> status = read_batch_status(job.dir);
+    if (!status) return std::nullopt;
+    const grader::Limits lim = probe_limits(w, job);
+    // A case that filled its folder past its quota between two looks at the batch's
+    // folders, and ended, runs again alone, where the quota stops it whatever the load.
+    if (isolation::folder_bytes(job.dir.string()) > lim.disk_bytes) return std::nullopt;
+    grader::RunResult r;
+    r.wall_seconds = status->wall_seconds;
+    r.output = read_log(job.dir, lim.output_keep_bytes);
+    grader::classify(r, status->exit_code, status->signal, status->wall_timeout, lim);
+    return r;
+}
+
 void run_batch(Work& w, const std::vector<ProbeJob>& jobs, Prefetched& done,
                std::mutex& mutex, std::size_t gate) {
     if (jobs.empty()) return;
@@ -320,22 +336,10 @@ void run_batch(Work& w, const std::vector<ProbeJob>& jobs, Prefetched& done,
         w.timings.cases_in_batches += int(jobs.size());
     }
     for (const ProbeJob& job : jobs) {
-        // status.json and log.txt come from the batch's process, which ran the lab's code:
-        // untrusted, and read as such (untrusted::read: no link followed, no FIFO opened,
-        // sizes capped). A status that is missing, malformed or of the wrong types is a case
-        // not run, which runs again on its own.
-        const std::optional<BatchStatus> status = read_batch_status(job.dir);
-        if (!status) continue;
-        const grader::Limits lim = probe_limits(w, job);
-        // A case that filled its folder past its quota between two looks at the batch's
-        // folders, and ended, runs again alone, where the quota stops it whatever the load.
-        if (isolation::folder_bytes(job.dir.string()) > lim.disk_bytes) continue;
-        grader::RunResult r;
-        r.wall_seconds = status->wall_seconds;
-        r.output = read_log(job.dir, lim.output_keep_bytes);
-        grader::classify(r, status->exit_code, status->signal, status->wall_timeout, lim);
+        const std::optional<grader::RunResult> r = batch_result(w, job);
+        if (!r) continue;
         std::lock_guard<std::mutex> lock(mutex);
-        done[job.dir.string()] = r;
+        done[job.dir.string()] = *r;
     }
 }
 

@@ -45,6 +45,11 @@ Settings read_settings(const std::function<const char*(const char*)>& get) {
     // BUMPLAB_KEEP_WORK: set at all keeps the work (any value, as before).
     s.keep_work = get("BUMPLAB_KEEP_WORK") != nullptr;
     s.reference_cache = text("BUMPLAB_REFERENCE_CACHE");
+    s.run_store = text("BUMPLAB_RUN_STORE");
+    if (!s.run_store.empty() && s.run_store != "off" && s.run_store[0] != '/')
+        throw bumplab::Error("BUMPLAB_RUN_STORE=" + s.run_store + ": not an absolute path",
+                             "give the stored runs' folder as an absolute path, set it to off (no stored runs), or unset it "
+                             "(build/grader/run-store)");
     s.views = flag("BUMPLAB_VIEWS", get("BUMPLAB_VIEWS"), true);
     s.grade_submission = text("BUMPLAB_GRADE_SUBMISSION");
     s.grade_out = text("BUMPLAB_GRADE_OUT");

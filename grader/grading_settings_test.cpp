@@ -27,6 +27,7 @@ TEST_CASE("an empty environment: the defaults") {
     CHECK_FALSE(s.keep_work);
     CHECK(s.views);
     CHECK(s.reference_cache.empty());
+    CHECK(s.run_store.empty());
     CHECK(s.grade_submission.empty());
 }
 
@@ -36,6 +37,7 @@ TEST_CASE("every variable read into its field") {
                                      {"BUMPLAB_KEEP_WORK", ""},
                                      {"BUMPLAB_REFERENCE_CACHE", "/cache"},
                                      {"BUMPLAB_VIEWS", "0"},
+                                     {"BUMPLAB_RUN_STORE", "/store"},
                                      {"BUMPLAB_GRADE_SUBMISSION", "sub"},
                                      {"BUMPLAB_GRADE_OUT", "out"}});
     CHECK(s.sandbox == "rlimits");
@@ -45,6 +47,8 @@ TEST_CASE("every variable read into its field") {
     CHECK(s.keep_work);  // set at all, as before
     CHECK(s.reference_cache == "/cache");
     CHECK_FALSE(s.views);
+    CHECK(s.run_store == "/store");
+    CHECK(from({{"BUMPLAB_RUN_STORE", "off"}}).run_store == "off");
     CHECK(s.grade_submission == "sub");
     CHECK(s.grade_out == "out");
     CHECK(from({{"BUMPLAB_PROBE_LIMITS", "wall=4"}}).probe_cpu == 0);
@@ -57,4 +61,5 @@ TEST_CASE("a value it cannot use is an error naming the variable and what it may
     CHECK_THROWS_WITH(from({{"BUMPLAB_PROBE_LIMITS", "cpu=-1"}}), doctest::Contains("BUMPLAB_PROBE_LIMITS"));
     CHECK_THROWS_WITH(from({{"BUMPLAB_PROBE_LIMITS", "cpu=2x"}}), doctest::Contains("'cpu=2x'"));
     CHECK_THROWS_WITH(from({{"BUMPLAB_VIEWS", "off"}}), doctest::Contains("BUMPLAB_VIEWS=off: not 0 or 1"));
+    CHECK_THROWS_WITH(from({{"BUMPLAB_RUN_STORE", "store"}}), doctest::Contains("BUMPLAB_RUN_STORE=store: not an absolute path"));
 }

@@ -129,9 +129,14 @@ void stage_files(const Config& cfg, const std::vector<LabInfo>& labs, const fs::
     }
 }
 
+// The compile's flags before the files (part of its key in the stored runs).
+const std::vector<std::string> kCompileFlags = {"-std=c++17", "-O1", "-D_GLIBCXX_ASSERTIONS", "-fPIC", "-shared",
+                                                "-fdiagnostics-color=never"};
+
 // Compiles lab `lab`'s staged files into WORK/lib/liblabNN_code.so in a sandbox of its own:
-// "" when it compiled, else the compiler's words (or how it ended).
-std::string compile_lab(Work& w, const LabInfo& lab, const fs::path& work, const grader::Limits& compile_limits) {
+// "" when it compiled, else the compiler's words (or how it ended); `verdict` says how.
+std::string compile_lab(Work& w, const LabInfo& lab, const fs::path& work, const grader::Limits& compile_limits,
+                        grader::Verdict& verdict) {
     const Config& cfg = w.cfg;
     // The compile's view (grader/isolation/isolation.hpp): a view holding the lab's staged .cpp files,
     // the headers a lab may include (compile_headers), the precompiled header and the
@@ -152,8 +157,8 @@ std::string compile_lab(Work& w, const LabInfo& lab, const fs::path& work, const
     // _GLIBCXX_ASSERTIONS: an index past a vector's end (a loop one too long writing past
     // an image's pixels) stops the code, named, instead of writing over something no test
     // reads. The precompiled header is built with it too (grader/CMakeLists.txt).
-    std::vector<std::string> cmd = {cxx, "-std=c++17", "-O1", "-D_GLIBCXX_ASSERTIONS", "-fPIC", "-shared",
-                                    "-fdiagnostics-color=never"};
+    std::vector<std::string> cmd = {cxx};
+    cmd.insert(cmd.end(), kCompileFlags.begin(), kCompileFlags.end());
     cmd.insert(cmd.end(), cfg.link_flags.begin(), cfg.link_flags.end());
     // The precompiled common headers (grader/student_pch.hpp); -Winvalid-pch says so if
     // GCC cannot use them, and the compile goes on without.
@@ -190,6 +195,7 @@ std::string compile_lab(Work& w, const LabInfo& lab, const fs::path& work, const
     cmd.push_back("-o");
     cmd.push_back(view.writable("build", build_dir) + "/" + library.string());
     const grader::RunResult r = w.sandbox.run({cmd, &view, view.at(""), {}, compile_limits});
+    verdict = r.verdict;
     std::error_code ec;
     if (r.verdict == grader::Verdict::ok) {
         fs::rename(build_dir / library, work / "lib" / library, ec);
@@ -197,6 +203,66 @@ std::string compile_lab(Work& w, const LabInfo& lab, const fs::path& work, const
     }
     return r.verdict == grader::Verdict::failed_exit ? r.output
                                                       : "the compiler " + grader::describe(r, compile_limits) + "\n" + r.output;
+}
+
+// What makes a lab's compile: the grader, the compiler, the flags, the precompiled header,
+// the core library, every header the compile may include and the staged sources, by their
+// bytes (the build's files by size and time: the instructor's, and large).
+std::string compile_key(Work& w, const LabInfo& lab, const fs::path& work) {
+    if (!w.store->enabled()) return "";
+    const Config& cfg = w.cfg;
+    auto made = [](const fs::path& p) {
+        std::error_code ec;
+        const fs::path real = fs::canonical(p, ec);
+        struct stat st {};
+        if (ec || ::stat(real.c_str(), &st) != 0) return std::string("none");
+        return real.string() + " " + std::to_string(st.st_size) + " " + std::to_string(st.st_mtim.tv_sec) + "." +
+               std::to_string(st.st_mtim.tv_nsec);
+    };
+    KeyBuilder k("bumplab-compile-1");
+    k.add("grader", grader_identity(w)).add("sandbox", w.sandbox.kind()).add("compiler", cfg.cxx + " " + made(cfg.cxx));
+    for (const auto& f : kCompileFlags) k.add("flag", f);
+    for (const auto& f : cfg.link_flags) k.add("link flag", f);
+    for (const auto& f : cfg.core_link) k.add("core link", f);
+    k.add("core", made(cfg.core_lib));
+    if (!cfg.pch.empty()) k.add("pch", read_file(cfg.pch)).add("pch built", made(cfg.pch + ".gch"));
+    for (const auto& h : compile_headers(cfg, lab)) k.add("header " + h, read_file(fs::path(cfg.source_dir) / h));
+    for (const auto& f : lab.files)
+        if (f.size() > 4 && f.substr(f.size() - 4) == ".cpp")
+            k.add("source " + f, read_file(work / "labs" / lab.folder / f));
+    return k.hex();
+}
+
+// compile_lab, or its stored result: the library, or the compiler's words. A compile error is
+// stored (the same sources give the same words: they name labs/NN-topic/file.cpp and the
+// view's /bumplab paths, nothing of this grading's); a compile that ran past a limit is not
+// (the machine's load), nor one that could not start.
+std::string compile_or_reuse(Work& w, const LabInfo& lab, const fs::path& work, const grader::Limits& limits) {
+    const std::string key = compile_key(w, lab, work);
+    const std::string library = "liblab" + lab.id + "_code.so";
+    const fs::path got = work / ("stored-compile-" + lab.id);
+    std::error_code ec;
+    if (!key.empty() && w.store->fetch("compiles", key, got)) {
+        std::optional<std::string> error;
+        if (fs::is_regular_file(got / "error.txt")) error = read_file(got / "error.txt");
+        else if (fs::is_regular_file(got / library)) fs::rename(got / library, work / "lib" / library, ec), error = "";
+        fs::remove_all(got, ec);
+        if (error && !ec) {
+            std::lock_guard<std::mutex> lock(w.timings.mutex);
+            w.timings.compiles_reused += 1;
+            return *error;
+        }
+    }
+    grader::Verdict verdict = grader::Verdict::could_not_start;
+    const std::string error = compile_lab(w, lab, work, limits, verdict);
+    if (key.empty() || (verdict != grader::Verdict::ok && verdict != grader::Verdict::failed_exit)) return error;
+    fs::remove_all(got, ec);
+    fs::create_directories(got, ec);
+    if (error.empty()) fs::copy_file(work / "lib" / library, got / library, ec);
+    else write_text(got / "error.txt", error);
+    if (!ec) w.store->put("compiles", key, got);
+    fs::remove_all(got, ec);
+    return error;
 }
 
 }  // namespace
@@ -215,7 +281,7 @@ Stage stage_and_compile(Work& w, const std::vector<LabInfo>& labs, const fs::pat
     compile_limits.address_space_bytes = 4LL << 30;
     std::mutex mutex;
     auto compile = [&](const LabInfo& lab) {
-        const std::string error = compile_lab(w, lab, work, compile_limits);
+        const std::string error = compile_or_reuse(w, lab, work, compile_limits);
         if (error.empty()) return;
         std::lock_guard<std::mutex> lock(mutex);
         st.compile_error[lab.folder] = error;
