@@ -561,6 +561,24 @@ def write_batch_json(ctx, selection, complete):
                  os.path.join(ctx.out, ".work"))
 
 
+def submit_in_order(pool, ctx, todo):
+    """Each student's grading, the first of each group of byte-identical submissions before
+    the others, which wait for it: they then take every compile and probe run from the stored
+    runs (docs/grader.md, "Stored runs") instead of making them a second time side by side."""
+    leaders, futures = {}, {}
+    for s, d in todo:
+        if d not in leaders:
+            leaders[d] = pool.submit(grade_one, ctx, s, d)
+            futures[leaders[d]] = s
+    for s, d in todo:
+        if futures.get(leaders[d]) is not s:
+            def follow(s=s, d=d):
+                concurrent.futures.wait([leaders[d]])
+                return grade_one(ctx, s, d)
+            futures[pool.submit(follow)] = s
+    return futures
+
+
 def cmd_grade(args):
     build = os.path.abspath(args.build)
     ctx = Context()
@@ -636,7 +654,7 @@ def cmd_grade(args):
     failures = []
     try:
         with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
-            futures = {pool.submit(grade_one, ctx, s, d): s for s, d in todo}
+            futures = submit_in_order(pool, ctx, todo)
             for fut in concurrent.futures.as_completed(futures):
                 s = futures[fut]
                 try:
@@ -664,6 +682,8 @@ def cmd_grade(args):
     if not os.environ.get("BUMPLAB_KEEP_WORK"):
         remove_tree(ctx.tmp_root)
     remove_tree(work)
+    # The stored runs kept within their size (docs/grader.md, "Stored runs").
+    subprocess.run([ctx.grader, "--config", ctx.config, "store", "prune"], stdout=subprocess.DEVNULL)
     total = sum(float(d["score"]) for d, _, _ in students.values())
     say(f"{len(students)} students in {os.path.join(ctx.out, 'summary.csv')} and index.html"
         f" (mean score {fmt_score(total / len(students)) if students else 0})")

@@ -6,6 +6,8 @@
 //   bumplab_grader --config ... check [LAB] [--reference-data DIR]   the public tests, shipped
 //                                                      reference data (grader/reference)
 //   bumplab_grader --config ... reference --out DIR    reference data from solutions/
+//   bumplab_grader --config ... store clear|prune [MIB]  the stored runs removed (all, or the
+//                                                      least used beyond MIB; docs/grader.md)
 //   bumplab_grader rubric-keys                         the keys a rubric may have (docs/grader.md)
 //
 // One tangent's trip: the submission's manifest files are staged, each lab is compiled into
@@ -42,6 +44,7 @@ int usage() {
                  "       bumplab_grader --config FILE check [LAB] [--out DIR]\n"
                  "       bumplab_grader --config FILE reference --out DIR\n"
                  "       bumplab_grader --config FILE sandbox      (which sandbox; exit 0 with the jail, 1 without)\n"
+                 "       bumplab_grader --config FILE store clear|prune [MIB]   (the stored runs: docs/grader.md)\n"
                  "       bumplab_grader rubric-keys                (the keys a rubric may have, as docs/grader.md's table)\n";
     return 2;
 }
@@ -209,6 +212,34 @@ int failed(const std::exception& e, const Options& opt) {
     return status;
 }
 
+// `store clear` and `store prune [MIB]` (docs/grader.md, "Stored runs"): the stored runs
+// removed, or those used least removed until the store holds at most MIB (default 2048).
+int store_command(const Config& cfg, const Settings& settings, const std::vector<std::string>& args) {
+    const fs::path dir = settings.run_store.empty() || settings.run_store == "off"
+                             ? fs::path(cfg.build_dir) / "grader" / "run-store"
+                             : fs::path(settings.run_store);
+    if (args.empty() || (args[0] != "clear" && args[0] != "prune") || args.size() > 2 || (args[0] == "clear" && args.size() > 1))
+        return usage();
+    if (!fs::is_directory(dir)) {
+        std::cout << dir.string() << ": no stored runs\n";
+        return 0;
+    }
+    if (args[0] == "clear") {
+        std::cout << dir.string() << ": " << clear_store(dir) << " stored runs and compiles removed\n";
+        return 0;
+    }
+    double mib = 2048;
+    if (args.size() == 2) {
+        char* end = nullptr;
+        mib = std::strtod(args[1].c_str(), &end);
+        if (end == args[1].c_str() || *end != '\0' || !(mib >= 0))
+            throw UsageError("store prune " + args[1] + ": not a size in MiB", "give a number of MiB, e.g. store prune 2048");
+    }
+    std::cout << dir.string() << ": " << prune_store(dir, std::uint64_t(mib * (1 << 20)))
+              << " stored entries removed (the store holds at most " << mib << " MiB)\n";
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -256,6 +287,7 @@ int main(int argc, char** argv) {
             return sandbox->kind() == "bubblewrap" ? 0 : 1;
         }
         if (c.command == "reference") return opt.out.empty() ? usage() : make_reference(w, opt.out);
+        if (c.command == "store") return store_command(cfg, settings, c.positional);
         if (c.command == "grade") {
             if (c.positional.size() != 1 || opt.out.empty()) return usage();
             prepare_grade(w, opt, c.positional[0]);

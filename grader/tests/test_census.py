@@ -284,6 +284,28 @@ def check_reference(a, config, work, cache, watcher):
         len(watcher.probes), len(by_reference), sorted({p["uid"] for p in on_student_data})))
 
 
+def check_store(store):
+    """The stored runs: made by this grading, and the grader's alone (its folder 0700, nothing
+    in it another user may write)."""
+    st = os.lstat(store) if os.path.lexists(store) else None
+    if st is None or not os.path.isdir(store) or os.path.islink(store):
+        fail("the grading made no stored runs in %s" % store)
+    if st.st_uid != os.geteuid() or st.st_mode & 0o077:
+        fail("the stored runs' folder is not the grader's alone (uid %d, mode %o)" % (st.st_uid, st.st_mode & 0o7777))
+    theirs, entries = [], 0
+    for folder, dirs, files in os.walk(store):
+        entries += "entry.json" in files
+        for name in dirs + files:
+            s = os.lstat(os.path.join(folder, name))
+            if s.st_uid != os.geteuid() or s.st_mode & 0o022 or os.path.islink(os.path.join(folder, name)):
+                theirs.append("%s (uid %d, mode %o)" % (os.path.join(folder, name), s.st_uid, s.st_mode & 0o7777))
+    if theirs:
+        fail("the stored runs hold files that are not the grader's alone:\n  " + "\n  ".join(theirs[:20]))
+    if entries == 0:
+        fail("the grading stored no run in %s" % store)
+    print("store: %d entries, the grader's alone" % entries)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--build", required=True)
@@ -338,8 +360,11 @@ def main():
         os.makedirs(mate)
         shutil.copy(os.path.join(ROOT, "solutions", "05-lengyel", "tangents.cpp"), mate)
         cache = os.path.join(tmp, "cache")
+        # The stored runs in a folder of their own outside the build (docs/grader.md, "Stored
+        # runs"): empty at first, so the census runs, and closed to it like the build.
+        store = os.path.join(tmp, "store")
         env.update({"BUMPLAB_KEEP_WORK": "1", MARKER: "census-marker-51c2", "TMPDIR": tmpdir,
-                    "BUMPLAB_REFERENCE_CACHE": cache})
+                    "BUMPLAB_REFERENCE_CACHE": cache, "BUMPLAB_RUN_STORE": store})
         out = os.path.join(tmp, "out")
         rc, stdout, stderr, watcher = grade_class(build, cfg, class_dir, out, labs, env)
         if rc != 0:
@@ -384,7 +409,7 @@ def main():
             if uid in (None, 0, os.geteuid()):
                 fail("the child ran as uid %s, the grader's own" % uid)
             protected = {os.path.realpath(p) for p in
-                         (config["source_dir"], config["build_dir"], out, class_dir, config["solution_lib_dir"])}
+                         (config["source_dir"], config["build_dir"], out, class_dir, config["solution_lib_dir"], store)}
             readable = [p for kind, p in entries if kind == "r"]
             leaked = [p for p in readable for root in protected if p == root or p.startswith(root + "/")]
             if leaked:
@@ -396,6 +421,7 @@ def main():
                     chain.append(os.path.dirname(chain[-1]))
                 if not any(c in closed for c in chain) and not truncated:
                     fail("%s: neither it nor a folder above it is closed to the student's uid" % root)
+        check_store(store)
         check_channels(a, uid, other, out, class_dir, watcher)
         if a.what == "probe":
             check_reference(a, config, work, cache, watcher)
