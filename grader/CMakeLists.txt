@@ -229,6 +229,30 @@ set_tests_properties("grader direct sandbox: the self-check's verdicts without t
 add_test(NAME "grader reference cache: reused, and remade for a changed probe"
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_reference_cache.py --build ${CMAKE_BINARY_DIR})
 
+# Tests that count or watch the probes a grading runs grade without stored runs (docs/grader.md,
+# "Stored runs"): with a store warm from an earlier run they would see none.
+set_tests_properties("grader views: the same verdicts and pictures as cases made alone"
+  "grader batches: cases given the reference's data wait behind a gate"
+  "grader reference cache: reused, and remade for a changed probe"
+  PROPERTIES ENVIRONMENT "BUMPLAB_RUN_STORE=off")
+
+# A regrade from stored runs after a rubric change (a tolerance, points, a hint, a visibility,
+# a new test: tests/rubric_change.py) against a full grading, results.json byte for byte: over
+# the corpus (its wrong and correct entries, then its hostile ones), and a class of seven by
+# grade-batch, whose byte-identical submissions must be run once (tests/test_regrade.py).
+add_test(NAME "grader regrade: from stored runs as afresh, the corpus's NN- entries"
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_regrade.py --build ${CMAKE_BINARY_DIR}
+          --only NN- corpus)
+add_test(NAME "grader regrade: from stored runs as afresh, the corpus's hostile entries"
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_regrade.py --build ${CMAKE_BINARY_DIR}
+          --only h- corpus)
+add_test(NAME "grader regrade: a class from stored runs as afresh, identical submissions run once"
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_regrade.py --build ${CMAKE_BINARY_DIR} class)
+set_tests_properties("grader regrade: from stored runs as afresh, the corpus's NN- entries"
+  "grader regrade: from stored runs as afresh, the corpus's hostile entries"
+  "grader regrade: a class from stored runs as afresh, identical submissions run once"
+  PROPERTIES TIMEOUT 1800 COST 200 SKIP_RETURN_CODE 77)
+
 # The census of the sandbox (tests/test_census.py): what a probe's and a compile's code can
 # reach, with bubblewrap (against an exact allow-list) and without (BUMPLAB_SANDBOX=rlimits,
 # as root: nothing of the repository, the build, the output or the submission).

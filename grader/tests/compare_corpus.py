@@ -66,17 +66,22 @@ def normalized(value, root):
     return value
 
 
-def grade(build, key, name, extra_env):
+def grade(build, key, name, extra_env, config=None, kept_out=None):
+    """One entry graded through run_corpus.py (with `config`, another config.json); `kept_out`, a
+    dict, gets everything run_corpus.py kept (its results.json's bytes and timings too)."""
     with tempfile.TemporaryDirectory(prefix="bumplab-compare-") as tmp:
         keep = os.path.join(tmp, "kept.json")
         env = dict(os.environ)
         env.update(extra_env)
-        run = subprocess.run([sys.executable, RUN_CORPUS, "--build", build, "--keep", keep, name],
+        run = subprocess.run([sys.executable, RUN_CORPUS, "--build", build, "--keep", keep, name]
+                             + (["--config", config] if config else []),
                              capture_output=True, text=True, env=env)
         kept = {}
         if os.path.exists(keep):
             with open(keep) as f:
                 kept = json.load(f)
+    if kept_out is not None:
+        kept_out.update(kept)
     last = (run.stdout.strip().splitlines() or [""])[-1]
     return key, {
         "corpus_exit": run.returncode,

@@ -516,6 +516,8 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--build", required=True)
     ap.add_argument("--keep", help="write the grader's exit status and results into this JSON file")
+    ap.add_argument("--config", help="the grader's config.json (default: the build's; test_regrade.py gives "
+                    "one with changed rubrics)")
     ap.add_argument("name")
     args = ap.parse_args()
     kept = {"entry": args.name}
@@ -555,7 +557,7 @@ def main():
             os.symlink(target.replace("{root}", ROOT), dst)
         out = os.path.join(tmp, "out")
         grader = os.path.join(args.build, "bin", "bumplab_grader")
-        config = os.path.join(args.build, "grader", "config.json")
+        config = args.config or os.path.join(args.build, "grader", "config.json")
         hostile = expect.get("hostile", False)
         submitted = os.path.join(tmp, "submission")
         if "archive" in expect:
@@ -601,7 +603,10 @@ def main():
             raw_results = f.read()
         word_failures += check_words("results.json", raw_results)
         results = json.loads(raw_results)  # valid JSON, whatever happened
-        keep(results=results)
+        keep(results=results, results_bytes=raw_results.decode("utf-8", "replace"))
+        if os.path.isfile(os.path.join(out, "timings.json")):
+            with open(os.path.join(out, "timings.json")) as f:
+                keep(timings=json.load(f))
         html = ""
         if os.path.isfile(os.path.join(out, "report.html")):
             with open(os.path.join(out, "report.html"), "rb") as f:
