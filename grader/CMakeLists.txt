@@ -253,6 +253,19 @@ set_tests_properties("grader regrade: from stored runs as afresh, the corpus's N
   "grader regrade: a class from stored runs as afresh, identical submissions run once"
   PROPERTIES TIMEOUT 1800 COST 200 SKIP_RETURN_CODE 77)
 
+# A submission that looks for the stored runs and tries to plant an entry (the corpus's
+# h-poison-store) against a store of its own: every entry already there unchanged, every new one
+# named by its key, the solutions graded again from it as before (tests/test_store_hostile.py);
+# with bubblewrap, and without it as root.
+add_test(NAME "grader store: a hostile submission neither reads nor plants stored runs, jail"
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_store_hostile.py --build ${CMAKE_BINARY_DIR})
+add_test(NAME "grader store: a hostile submission neither reads nor plants stored runs, fallback"
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_store_hostile.py --build ${CMAKE_BINARY_DIR}
+          --sandbox rlimits)
+set_tests_properties("grader store: a hostile submission neither reads nor plants stored runs, jail"
+  "grader store: a hostile submission neither reads nor plants stored runs, fallback"
+  PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
 # The census of the sandbox (tests/test_census.py): what a probe's and a compile's code can
 # reach, with bubblewrap (against an exact allow-list) and without (BUMPLAB_SANDBOX=rlimits,
 # as root: nothing of the repository, the build, the output or the submission).
