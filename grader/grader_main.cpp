@@ -228,7 +228,7 @@ int store_command(const Config& cfg, const Settings& settings, const std::vector
         std::cout << dir.string() << ": " << clear_store(dir) << " stored runs and compiles removed\n";
         return 0;
     }
-    double mib = 2048;
+    double mib = double(kStoreBytes >> 20);
     if (args.size() == 2) {
         char* end = nullptr;
         mib = std::strtod(args[1].c_str(), &end);

@@ -243,4 +243,18 @@ std::size_t prune_store(const fs::path& dir, std::uint64_t max_bytes) {
     return removed;
 }
 
+bool prune_now_and_then(const fs::path& dir, std::uint64_t max_bytes, std::chrono::seconds every) {
+    const fs::path mark = dir / "pruned";
+    std::error_code ec;
+    const auto last = fs::last_write_time(mark, ec);
+    if (!ec && fs::file_time_type::clock::now() - last < every) return false;
+    try {
+        bumplab::write_file_atomic(mark.string(), "", 0);
+    } catch (const std::exception&) {
+        return false;  // a store that cannot be written to is not pruned either
+    }
+    prune_store(dir, max_bytes);
+    return true;
+}
+
 }  // namespace grader

@@ -17,6 +17,7 @@
 // entry is copied through the untrusted reader (no link followed, caps), and one that is not
 // a folder of the grader's own, or whose entry.json names another key, counts as none.
 #pragma once
+#include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -73,5 +74,11 @@ std::size_t clear_store(const std::filesystem::path& dir);
 // Removes the entries least recently used until the store holds at most max_bytes, and the
 // unfinished ones (a grader killed while storing) older than an hour. Returns how many.
 std::size_t prune_store(const std::filesystem::path& dir, std::uint64_t max_bytes);
+// prune_store, at most once per `every` (the time of DIR/pruned says when it last was): what
+// keeps a store that only `grade` fills (no grade-batch's prune at its end) within its size.
+// Returns whether it pruned.
+bool prune_now_and_then(const std::filesystem::path& dir, std::uint64_t max_bytes, std::chrono::seconds every);
+// The size a store is pruned to when nothing else is said (2 GiB).
+constexpr std::uint64_t kStoreBytes = 2048ull << 20;
 
 }  // namespace grader

@@ -144,3 +144,11 @@ TEST_CASE("cleared, the store is empty; pruned, it keeps the entries used last w
     CHECK_FALSE(store.fetch("runs", keys[0], s.dir / "cleared"));
     CHECK(fs::is_directory(s.dir / "store"));
 }
+
+TEST_CASE("pruned now and then: once, then not again within the interval") {
+    Scratch s;
+    const grader::RunStore store(s.dir / "store");
+    CHECK(grader::prune_now_and_then(s.dir / "store", grader::kStoreBytes, std::chrono::hours(1)));
+    CHECK_FALSE(grader::prune_now_and_then(s.dir / "store", grader::kStoreBytes, std::chrono::hours(1)));
+    CHECK(grader::prune_now_and_then(s.dir / "store", grader::kStoreBytes, std::chrono::seconds(0)));
+}

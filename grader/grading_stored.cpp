@@ -16,6 +16,7 @@ std::shared_ptr<const RunStore> open_store(const Work& w, const Options& opt) {
     auto store = std::make_shared<const RunStore>(s.run_store.empty() ? fs::path(w.cfg.build_dir) / "grader" / "run-store"
                                                                      : fs::path(s.run_store));
     if (!store->enabled()) std::cerr << "bumplab_grader: warning: " << store->why_off() << "\n";
+    else prune_now_and_then(store->dir(), kStoreBytes, std::chrono::hours(1));  // grade-batch prunes at its end too
     return store;
 }
 
