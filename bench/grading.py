@@ -14,8 +14,15 @@ Figures (docs/performance.md):
                                                  its data is not the reference's byte for byte, so
                                                  no run is taken from the reference cache
   grading 1 full submission, cold reference cache the reference's probes run too
+  grading 1 full submission, ... an empty store filled
+                                                 a first grading that stores its runs, beside one
+                                                 without stored runs (full run only)
   grading a class of 100, --jobs 2                target <= 360 s (full run only, like the cold
-                                                 cache and the baseline)
+                                                 cache and the baseline); an empty store at first
+  regrading the class of 100 after a tolerance change
+                                                 target <= 10 s: grade-batch --regrade from the
+                                                 runs the full grading stored; results.json checked
+                                                 byte-identical to a full grading of 20 of them
   check LAB after editing one file               target <= 3 s (touches the file, then
                                                  ./bumplab check LAB: rebuild + self-check)
 
@@ -24,6 +31,7 @@ The submissions are the reference solutions and the corpus' wrong submissions
 """
 import json
 import os
+import re
 import shutil
 import statistics
 import subprocess
@@ -38,9 +46,16 @@ sys.path.insert(0, os.path.join(ROOT, "grader", "tests"))
 from run_corpus import entry_files  # noqa: E402  a corpus entry's files, its patch applied
 
 
+# The figures of a grading that makes its probe runs: without stored runs (docs/grader.md,
+# "Stored runs"), which would otherwise make every grading after the first a regrade. The rows
+# of the stored runs say which store they use.
+NO_STORE = dict(os.environ, BUMPLAB_RUN_STORE="off")
+
+
 def grader(build, *args, env=None):
     cmd = [os.path.join(build, "bin", "bumplab_grader"), "--config", os.path.join(build, "grader", "config.json"), *args]
     start = time.monotonic()
+    env = dict(NO_STORE, **(env or {}))
     r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
     seconds = time.monotonic() - start
     if r.returncode not in (0, 1):
@@ -154,6 +169,19 @@ def slow_parts(build, tmp, sub, out):
     row("grading 1 full submission, cold reference cache, --jobs 2", cold, "s",
         note="the build is done; none of the reference's probe runs is cached yet")
 
+    # A first grading that fills an empty store, against one without stored runs, interleaved.
+    filling, without = [], []
+    for k in range(3):
+        fresh = tempfile.mkdtemp(prefix="store-", dir=tmp)
+        filling.append(grader(build, "grade", sub, "--out", out + "-store", "--jobs", "2",
+                              env={"BUMPLAB_RUN_STORE": fresh}))
+        without.append(grader(build, "grade", sub, "--out", out + "-nostore", "--jobs", "2"))
+        shutil.rmtree(fresh, ignore_errors=True)
+    row("grading 1 full submission, warm reference cache, an empty store filled, --jobs 2", statistics.median(filling),
+        "s", "<= 5", f"without stored runs {fmt(statistics.median(without))} s",
+        f"median of 3 each, interleaved; the store's cost on a first grading: "
+        f"{100 * (statistics.median(filling) / statistics.median(without) - 1):+.0f}%")
+
     # A class: the corpus' wrong submissions and correct ones, round robin.
     wrong = wrong_submissions()
     n = 100
@@ -163,11 +191,15 @@ def slow_parts(build, tmp, sub, out):
         overlay = wrong[i % len(wrong)] if wrong and i % 4 else None
         src = submission_from(tmp, f"src-{i:03d}", overlay)
         os.rename(src, os.path.join(klass, f"student-{i:03d}"))
-    def batch(folder, out_name, env=None):
+    store = os.path.join(tmp, "class-store")  # the class's stored runs, empty at first
+
+    def batch(folder, out_name, env=None, config=None, *extra):
         start = time.monotonic()
-        r = subprocess.run([sys.executable, os.path.join(ROOT, "grader", "batch.py"), "--build", build, "grade", folder,
-                            "--out", os.path.join(tmp, out_name), "--jobs", "2"],
-                           stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=env)
+        r = subprocess.run([sys.executable, os.path.join(ROOT, "grader", "batch.py"), "--build", build,
+                            "--config", config or os.path.join(build, "grader", "config.json"), "grade", folder,
+                            "--out", os.path.join(tmp, out_name), "--jobs", "2", *extra],
+                           stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env={**os.environ,
+                           "BUMPLAB_RUN_STORE": store, **(env or {})})
         if r.returncode not in (0, 1):
             log(r.stderr[-3000:])
             raise SystemExit(f"grading.py: grade-batch exited with {r.returncode}")
@@ -181,13 +213,40 @@ def slow_parts(build, tmp, sub, out):
     os.makedirs(fifth)
     for name in sorted(os.listdir(klass))[:20]:
         shutil.copytree(os.path.join(klass, name), os.path.join(fifth, name))
-    base = batch(fifth, "class-fifth-out", dict(os.environ, BUMPLAB_VIEWS="0"))
+    base = batch(fifth, "class-fifth-out", {"BUMPLAB_VIEWS": "0", "BUMPLAB_RUN_STORE": "off"})
     load = f"load {load_before:.1f} -> {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs"
     row("grading a class of 100 full submissions, --jobs 2", seconds, "s", "<= 360",
         f"every render case a run of its own: {fmt(base / 20)} s a submission on 20 of them, "
         f"against {fmt(seconds / n)} s here",
         f"{n} submissions; 3 of 4 have one corpus mistake (grader/tests/submissions), so most of "
-        f"their labs are the solutions; {load}")
+        f"their labs are the solutions; an empty store of stored runs at first (filled here); {load}")
+    regrade_class(build, tmp, klass, fifth, seconds, batch)
+
+
+def regrade_class(build, tmp, klass, fifth, full_seconds, batch):
+    """The class regraded after a tolerance change, from the runs its full grading stored, and
+    the first 20 graded afresh with the same change (no store): the same results.json."""
+    sys.path.insert(0, os.path.join(ROOT, "grader", "tests"))
+    from rubric_change import changed_config  # noqa: E402
+    changed = changed_config(build, tmp, ["tolerance"])
+    load_before = os.getloadavg()[0]
+    seconds = batch(klass, "class-out", None, changed, "--regrade")
+    load = f"load {load_before:.1f} -> {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs"
+    batch(fifth, "class-fifth-afresh", {"BUMPLAB_RUN_STORE": "off"}, changed)
+    time_field = re.compile(rb'"execution_time": [0-9.e+-]+')
+    differ = []
+    for sid in sorted(os.listdir(fifth)):
+        got = [open(os.path.join(tmp, o, "students", sid, "results.json"), "rb").read()
+               for o in ("class-out", "class-fifth-afresh")]
+        if time_field.sub(b"", got[0]) != time_field.sub(b"", got[1]):
+            differ.append(sid)
+    if differ:
+        raise SystemExit(f"grading.py: the regrade from stored runs differs from a full grading for {differ}")
+    row("regrading the class of 100 after a tolerance change, from stored runs, --jobs 2", seconds, "s", "<= 10",
+        f"the full grading of the class above: {fmt(full_seconds)} s",
+        f"lab 01's and lab 05's first thresholds loosened (grader/tests/rubric_change.py), grade-batch --regrade "
+        f"with the store its full grading filled; results.json byte-identical (but for execution_time) to a "
+        f"full grading of the first {len(os.listdir(fifth))} with the change and no store; {load}")
 
 
 def check_after_edit(build, runs):
