@@ -38,7 +38,7 @@ if(BUMPLAB_LINUX_SANDBOX)
   target_compile_definitions(bumplab_isolation PRIVATE BUMPLAB_LINUX_SANDBOX)
 endif()
 
-add_executable(bumplab_grader grader_main.cpp grading_config.cpp grading_settings.cpp rubric_schema.cpp grading_stage.cpp grading_plan.cpp grading_probes.cpp grading_score.cpp grading_reference.cpp grading_store.cpp grading_stored.cpp grading_grade.cpp outputs.cpp untrusted.cpp metrics.cpp metrics_geometry.cpp report.cpp attribution.cpp)
+add_executable(bumplab_grader grader_main.cpp grading_config.cpp grading_settings.cpp rubric_schema.cpp grading_stage.cpp grading_plan.cpp grading_probes.cpp grading_score.cpp grading_reference.cpp grading_store.cpp grading_stored.cpp grading_judged.cpp grading_grade.cpp outputs.cpp untrusted.cpp metrics.cpp metrics_geometry.cpp report.cpp attribution.cpp)
 target_link_libraries(bumplab_grader PRIVATE bumplab_isolation bumplab_core bumplab_meshio nlohmann_json::nlohmann_json PkgConfig::STB)
 target_compile_options(bumplab_grader PRIVATE -Wall -Wextra)
 

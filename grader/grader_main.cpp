@@ -178,6 +178,7 @@ int grade_and_report(Work& w, Options& opt, bool check) {
                     {"probe_batches", timings.batches}, {"cases_in_batches", timings.cases_in_batches},
                     {"cases_alone", timings.cases_alone}, {"cases_reused", timings.cases_reused},
                     {"cases_stored", timings.cases_stored}, {"compiles_reused", timings.compiles_reused},
+                    {"labs_reused", timings.labs_reused},
                     {"jobs", opt.jobs}};
     write_text(fs::path(opt.out) / "timings.json", t.dump(2) + "\n");
     for (const auto& r : report.tests)

@@ -103,7 +103,7 @@ struct Timings {
     std::mutex mutex;
     std::map<std::string, double> seconds;  // "unpack", "compile", "lab 01", "report", ...
     int batches = 0, cases_in_batches = 0, cases_alone = 0;
-    int cases_stored = 0, cases_reused = 0, compiles_reused = 0;  // the stored runs (grading_store.hpp)
+    int cases_stored = 0, cases_reused = 0, compiles_reused = 0, labs_reused = 0;  // the stored runs (grading_store.hpp)
     void add(const std::string& stage, double s) {
         std::lock_guard<std::mutex> lock(mutex);
         seconds[stage] += s;
@@ -320,7 +320,16 @@ std::string run_key(Work& w, const ProbeJob& job);
 void take_stored(Work& w, std::vector<ProbeJob>& jobs, std::size_t& gate, Prefetched& done, std::mutex& mutex);
 // After it: each of its cases that ended by itself (an exit or a crash: not a limit, which
 // the machine's load decides) is stored, when its folder is a plain tree.
-void store_runs(Work& w, const std::vector<ProbeJob>& jobs, const Prefetched& done, std::mutex& mutex);
+// Returns how many of the submission's cases it did not store.
+int store_runs(Work& w, const std::vector<ProbeJob>& jobs, const Prefetched& done, std::mutex& mutex);
+// A lab's judged results (grading_judged.cpp), stored when every one of the submission's runs of
+// the lab was: the key of what they depend on (the grader, the renderer, the probe's build, the
+// sandbox and settings, the rubric's tests, the compile's outcome, the libraries loaded, the
+// submission's and the solution's files of the lab and the labs it uses); "" where the store is
+// off. stored_results copies their pictures into OUT/images.
+std::string lab_key(Work& w, const LabInfo& lab, const std::vector<RubricTest>& tests, const Stage& st);
+std::optional<std::vector<TestResult>> stored_results(Work& w, const std::string& key, const fs::path& out);
+void store_results(Work& w, const std::string& key, const std::vector<TestResult>& results, const fs::path& out);
 
 // --- grading ---------------------------------------------------------------------------------
 

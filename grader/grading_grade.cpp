@@ -77,6 +77,7 @@ private:
     // A run that two tests share is made once: the second test waits for the first's.
     std::map<std::string, std::shared_future<ProbeRun>> shared_runs;  // by folder, under `mutex`
     std::set<std::string> at_hand;  // reference outputs read before the first wave (by test)
+    std::atomic<int> unkept{0};     // the submission's runs not in the store (run alone, or a limit's)
 
     using Inputs = std::map<std::string, std::string>;
     void publish(std::map<std::string, ProbeRun>& runs, const std::string& name, const ProbeRun& run) {
@@ -226,6 +227,7 @@ ProbeRun LabGrading::run_once(const ProbeJob& job) {
     }
     if (mine) {
         try {
+            if (job.untrusted && !done.count(job.dir.string())) ++unkept;  // run alone: never stored
             promise.set_value(run_probe(w, job, &done));
         } catch (...) {
             promise.set_exception(std::current_exception());
@@ -402,7 +404,7 @@ void LabGrading::run_wave(const std::vector<std::size_t>& todo, std::vector<Test
         try {
             take_stored(w, batches[k], gates[k], done, mutex);  // the cases whose run is stored (grading_stored.cpp)
             run_batch(w, batches[k], done, mutex, gates[k]);
-            store_runs(w, batches[k], done, mutex);
+            unkept += store_runs(w, batches[k], done, mutex);
         } catch (const std::exception& e) {
             std::cerr << "bumplab_grader: a batch of " << lab.folder << " failed (" << untrusted::line(e.what())
                       << "); its cases run alone\n";
@@ -431,6 +433,9 @@ std::vector<TestResult> LabGrading::grade() {
     for (const RubricTest& t : load_rubric(cfg, lab))
         if (!opt.public_only || self_checkable(t)) tests.push_back(t);
     student_libs = {(work / "lib").string(), cfg.student_lib_dir};
+    // Judged before, on the same code, files, rubric and grader: those results (grading_judged.cpp).
+    const std::string key = lab_key(w, lab, tests, st);
+    if (auto judged = stored_results(w, key, out)) return *judged;
     run_folder = run_folders(tests);
     views = group_views(tests, run_folder, w.settings.views);
     read_references_at_hand();
@@ -458,6 +463,7 @@ std::vector<TestResult> LabGrading::grade() {
     add_baseline_diagnostics(tests, results, output_of(student_runs), output_of(reference_runs));
     // A test that runs an earlier task's failing code says so (grader/attribution.hpp).
     grader::attribute_upstream(results);
+    if (unkept == 0) store_results(w, key, results, out);
     return results;
 }
 

@@ -110,8 +110,9 @@ void take_stored(Work& w, std::vector<ProbeJob>& jobs, std::size_t& gate, Prefet
     gate = left_gate;
 }
 
-void store_runs(Work& w, const std::vector<ProbeJob>& jobs, const Prefetched& done, std::mutex& mutex) {
-    if (!w.store->enabled()) return;
+int store_runs(Work& w, const std::vector<ProbeJob>& jobs, const Prefetched& done, std::mutex& mutex) {
+    if (!w.store->enabled()) return 0;
+    int unkept = 0;
     for (const ProbeJob& job : jobs) {
         std::optional<RunResult> r;
         {
@@ -120,13 +121,20 @@ void store_runs(Work& w, const std::vector<ProbeJob>& jobs, const Prefetched& do
         }
         // A limit is the machine's load as much as the code (a case that took 9 s of a 10 s
         // limit here may take 11 s there): such a case, and one that could not start, runs again.
-        if (!r || (r->verdict != Verdict::ok && r->verdict != Verdict::failed_exit && r->verdict != Verdict::crashed))
+        if (!job.untrusted) continue;
+        if (!r || (r->verdict != Verdict::ok && r->verdict != Verdict::failed_exit && r->verdict != Verdict::crashed)) {
+            ++unkept;
             continue;
+        }
         const std::string key = run_key(w, job);
-        if (key.empty() || !w.store->put("runs", key, job.dir)) continue;
+        if (key.empty() || !w.store->put("runs", key, job.dir)) {
+            ++unkept;
+            continue;
+        }
         std::lock_guard<std::mutex> t(w.timings.mutex);
         w.timings.cases_stored += 1;
     }
+    return unkept;
 }
 
 }  // namespace grader

@@ -56,6 +56,8 @@ def snapshot(store):
 def entries_named_by_their_keys(store):
     bad = []
     for kind in os.listdir(store):
+        if kind == "pruned":  # when it last was (prune_now_and_then)
+            continue
         for ab in os.listdir(os.path.join(store, kind)):
             for key in os.listdir(os.path.join(store, kind, ab)):
                 with open(os.path.join(store, kind, ab, key, "entry.json")) as f:
@@ -119,11 +121,11 @@ def main():
         again, t3 = grade(build, solutions, os.path.join(tmp, "out3"), env)
         if TIME.sub(b"", again) != TIME.sub(b"", first):
             fail("the solutions graded from the store after the hostile grading got other results")
-        if t3.get("cases_in_batches", 0) + t3.get("cases_alone", 0) or t3.get("cases_reused") != t1.get("cases_stored"):
-            fail(f"the solutions graded again ran probes: {t3}")
+        if t3.get("cases_in_batches", 0) + t3.get("cases_alone", 0) or not (t3.get("cases_reused") or t3.get("labs_reused")):
+            fail(f"the solutions graded again ran probes, or took nothing from the store: {t3}")
         print(f"ok: {len(before)} files stored before the hostile grading, unchanged after it; "
-              f"{len(after) - len(before)} added, each named by its key; the solutions' {t3['cases_reused']} "
-              f"runs reused, the same results")
+              f"{len(after) - len(before)} added, each named by its key; the solutions graded again from the "
+              f"store ({t3.get('labs_reused')} lab judged before, {t3.get('cases_reused')} runs), the same results")
         return 0
     finally:
         subprocess.run(["chmod", "-R", "u+rwX", tmp], capture_output=True)
