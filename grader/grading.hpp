@@ -5,6 +5,8 @@
 //            grading_probes.cpp   one probe run or batch (views, the gate, verdicts);
 //            grading_stage.cpp    staging a submission and compiling its labs;
 //            grading_reference.*  the reference's outputs (shipped data, the cache)
+//            grading_store.*      the stored runs (keys, entries); grading_stored.cpp and
+//                                 grading_judged.cpp use them for runs, compiles, lab results
 //   score    grading_score.hpp    metrics against the rubric: verdicts and points (pure)
 //   report   report.hpp           results.json, report.html, the summary
 // Below them: grading_config.cpp (the build's configuration and the rubrics),

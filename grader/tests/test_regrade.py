@@ -150,7 +150,8 @@ def small_class(build):
             if ran(t) or t.get("compiles_reused") != 6:
                 fail(f"{twin}, the same bytes as {first}, was run again: {ran(t)} probe cases, "
                      f"{t.get('compiles_reused')} of 6 compiles from the store")
-            print(f"{twin}: run once (its {t.get('cases_reused')} cases and 6 compiles from {first}'s runs)")
+            print(f"{twin}: run once (its 6 compiles, {t.get('labs_reused')} labs judged and {t.get('cases_reused')} "
+                  f"more cases from {first}'s)")
         changed = changed_config(build, tmp)
         batch(build, changed, klass, os.path.join(tmp, "first"), store, "--regrade")
         batch(build, changed, klass, os.path.join(tmp, "afresh"), "off")
