@@ -138,8 +138,16 @@ void store_results(Work& w, const std::string& key, const std::vector<TestResult
     // A result of the grader's own failing, or one read near the grading's cap on the
     // submission's outputs (which labs graded side by side reach in no fixed order), is not kept.
     if (w.outputs_spent.load() > untrusted::Caps{}.grading_bytes / 4) return;
-    for (const TestResult& r : results)
+    // Nor one whose words name this grading's scratch folder (another's, read back).
+    const std::string scratch = w.root.string();
+    for (const TestResult& r : results) {
         if (r.verdict.rfind("grader error", 0) == 0) return;
+        std::vector<std::string> words = {r.verdict, r.log};
+        words.insert(words.end(), r.metrics.begin(), r.metrics.end());
+        words.insert(words.end(), r.diagnostics.begin(), r.diagnostics.end());
+        for (const auto& text : words)
+            if (text.find(scratch) != std::string::npos) return;
+    }
     const fs::path made = w.root / ("lab-to-store-" + key.substr(0, 16));
     std::error_code ec;
     fs::remove_all(made, ec);

@@ -235,8 +235,8 @@ std::string compile_key(Work& w, const LabInfo& lab, const fs::path& work) {
 
 // compile_lab, or its stored result: the library, or the compiler's words. A compile error is
 // stored (the same sources give the same words: they name labs/NN-topic/file.cpp and the
-// view's /bumplab paths, nothing of this grading's); a compile that ran past a limit is not
-// (the machine's load), nor one that could not start.
+// jail's /bumplab paths), unless they name this grading's scratch folder; a compile that ran
+// past a limit is not (the machine's load), nor one that could not start.
 std::string compile_or_reuse(Work& w, const LabInfo& lab, const fs::path& work, const grader::Limits& limits) {
     const std::string key = compile_key(w, lab, work);
     const std::string library = "liblab" + lab.id + "_code.so";
@@ -255,7 +255,11 @@ std::string compile_or_reuse(Work& w, const LabInfo& lab, const fs::path& work, 
     }
     grader::Verdict verdict = grader::Verdict::could_not_start;
     const std::string error = compile_lab(w, lab, work, limits, verdict);
-    if (key.empty() || (verdict != grader::Verdict::ok && verdict != grader::Verdict::failed_exit)) return error;
+    // Words that name this grading's scratch folder (without the jail the compile sees its view
+    // there) would name another's when read back: not stored.
+    if (key.empty() || (verdict != grader::Verdict::ok && verdict != grader::Verdict::failed_exit) ||
+        error.find(w.root.string()) != std::string::npos)
+        return error;
     fs::remove_all(got, ec);
     fs::create_directories(got, ec);
     if (error.empty()) fs::copy_file(work / "lib" / library, got / library, ec);

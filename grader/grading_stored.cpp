@@ -122,7 +122,10 @@ int store_runs(Work& w, const std::vector<ProbeJob>& jobs, const Prefetched& don
         // A limit is the machine's load as much as the code (a case that took 9 s of a 10 s
         // limit here may take 11 s there): such a case, and one that could not start, runs again.
         if (!job.untrusted) continue;
-        if (!r || (r->verdict != Verdict::ok && r->verdict != Verdict::failed_exit && r->verdict != Verdict::crashed)) {
+        // A log that names this grading's scratch folder (a child without the jail sees its
+        // view there) would name another's when read back: not stored.
+        if (!r || (r->verdict != Verdict::ok && r->verdict != Verdict::failed_exit && r->verdict != Verdict::crashed) ||
+            r->output.find(w.root.string()) != std::string::npos) {
             ++unkept;
             continue;
         }
