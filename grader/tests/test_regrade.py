@@ -65,6 +65,9 @@ def one_entry(build, key, name, env, changed):
         _, from_store = grade(build, key, name, dict(env, BUMPLAB_RUN_STORE=store), changed, again)
         _, afresh = grade(build, key, name, dict(env, BUMPLAB_RUN_STORE="off"), changed, full)
     lines = differences({key: afresh}, {key: from_store})
+    if afresh.get("corpus_exit") != from_store.get("corpus_exit"):  # what run_corpus.py said, each time
+        lines += [f"{key}: afresh run_corpus.py said: {afresh.get('corpus_says', '')[-600:]}",
+                  f"{key}: from the store run_corpus.py said: {from_store.get('corpus_says', '')[-600:]}"]
     if comparable(again.get("results_bytes")) != comparable(full.get("results_bytes")):
         lines.append(f"{key}: results.json is not the same bytes from the store as afresh")
     t1, t2 = first.get("timings") or {}, again.get("timings") or {}
