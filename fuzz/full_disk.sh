@@ -135,7 +135,7 @@ bad_rubric "a test that is not an object" "test 1: must be an object, not array"
 # Keys the grader does not read are refused by name (a misspelt tolerance would otherwise grade
 # with the default), with the keys that part knows; a threshold needs its tolerance_note.
 bad_rubric "a misspelt compare key" "test 1 \('L01[^']*'\): compare has an unknown key 'angel_deg' \(the metric 'vectors' knows: output, metric, tolerance_note, .*angle_deg.*\); fix the spelling or remove it" 'c=r["tests"][0]["compare"]; c["angel_deg"]=c.pop("angle_deg")'
-bad_rubric "a misspelt case key" "test 9 \('L01[^']*'\): case has an unknown key 'param' \(a case knows: kind, params, inputs, cpu_seconds, wall_seconds\)" 'c=r["tests"][8]["case"]; c["param"]=c.pop("params")'
+bad_rubric "a misspelt case key" "test 9 \('L01[^']*'\): case has an unknown key 'param' \(a case knows: kind, params, inputs, student_files, cpu_seconds, wall_seconds\)" 'c=r["tests"][8]["case"]; c["param"]=c.pop("params")'
 bad_rubric "a misspelt input key" "test 10 \('L01[^']*'\): case\.inputs\.cube_map has an unknown key 'outputs' \(an input knows: from, test, output\)" 'i=r["tests"][9]["case"]["inputs"]["cube_map"]; i["outputs"]=i.pop("output")'
 bad_rubric "an unknown key of a test" "test 3 \('L01[^']*'\): the test has an unknown key 'visiblity' \(a test knows: name, points, quantity, visibility, run_with, about, case, compare\)" 'r["tests"][2]["visiblity"]=r["tests"][2].pop("visibility")'
 bad_rubric "an unknown top-level key" "the rubric has an unknown key 'test_count' \(a rubric knows: lab, about, tests\)" 'r["test_count"]=12'
@@ -143,6 +143,9 @@ bad_rubric "a key of another metric" "test 9 \('L01[^']*'\): compare has an unkn
 bad_rubric "a fraction for a whole number" "test 9 \('L01[^']*'\): compare\.\"pixel_tolerance\" must be a whole number, not a fraction" 'r["tests"][8]["compare"]["pixel_tolerance"]=8.5'
 bad_rubric "a threshold without its tolerance_note" "test 1 \('L01[^']*'\): compare gives the thresholds angle_deg, unit_tolerance but no tolerance_note" 'r["tests"][0]["compare"].pop("tolerance_note")'
 bad_rubric "an empty tolerance_note" "test 3 \('L01[^']*'\): compare gives the threshold tolerance but no tolerance_note" 'r["tests"][2]["compare"]["tolerance_note"]=" "'
+bad_rubric "a submission's shader beside the submission's code" "test 9 \('L01[^']*'\): case.student_files needs \"run_with\": \"reference\"" 'r["tests"][8]["case"]["student_files"]=["normalize.frag"]'
+bad_rubric "a source among the submission's files" "test 9 \('L01[^']*'\): case.student_files: \"cubemap.cpp\" is a source file" 'r["tests"][8]["run_with"]="reference"; r["tests"][8]["case"]["student_files"]=["cubemap.cpp"]'
+bad_rubric "a misspelt cause" "test 9 \('L01[^']*'\): compare.causes has an unknown key 'unlt'" 'r["tests"][8]["compare"]["causes"]={"unlt": "x"}'
 bad_rubric "partial credit without groups" "test 3 \('L01[^']*'\): compare.partial_credit is true without groups and a partial_credit_note" 'r["tests"][2]["compare"]["partial_credit"]=True'
 cp "$SRC/grader/rubrics/01-normalization-cubemap.json" "$RUBRIC"
 
@@ -151,8 +154,10 @@ cp "$SRC/grader/rubrics/01-normalization-cubemap.json" "$RUBRIC"
 # people only, and load_rubric requires them), and
 # docs/grader.md holds its table as `bumplab_grader rubric-keys` prints it.
 checks=$((checks + 1))
-code_keys="$( { grep -ohE '(spec|cmp)\.(value|contains|at)\("[a-z_]+"' "$SRC"/grader/metrics.cpp "$SRC"/grader/metrics_geometry.cpp "$SRC"/grader/grading_score.cpp "$SRC"/grader/grading_grade.cpp
-                grep -ohE 'named_output\(spec, "[a-z_]+"' "$SRC"/grader/metrics_geometry.cpp; } | grep -oE '"[a-z_]+"' | tr -d '"' | grep -vx 'case\|compare' | sort -u)"
+# The case's keys are read beside them (grading_grade.cpp's case_spec): not compare keys.
+case_keys="$("$GRADER" rubric-keys | awk -F' [|] ' '$1 ~ /^[|] `case`$/ {print $2}' | tr -d '`')"
+code_keys="$( { grep -ohE '(spec|cmp)\.(value|contains|at)\("[a-z_]+"' "$SRC"/grader/metrics.cpp "$SRC"/grader/metrics_geometry.cpp "$SRC"/grader/metrics_util.hpp "$SRC"/grader/grading_score.cpp "$SRC"/grader/grading_grade.cpp
+                grep -ohE 'named_output\(spec, "[a-z_]+"' "$SRC"/grader/metrics_geometry.cpp; } | grep -oE '"[a-z_]+"' | tr -d '"' | grep -vx 'case\|compare' | grep -vxF "$case_keys" | sort -u)"
 schema_keys="$("$GRADER" rubric-keys | awk -F' [|] ' '$1 ~ /^[|] `compare`/ {print $2}' | tr -d '`' | grep -vx 'tolerance_note\|partial_credit_note' | sort -u)"
 if [ "$code_keys" = "$schema_keys" ]; then pass "rubric schema: its compare keys are those the code reads ($(echo $schema_keys | wc -w))"
 else fail "rubric schema: compare keys read by the code but not in grader/rubric_schema.cpp: $(comm -23 <(echo "$code_keys") <(echo "$schema_keys") | tr '\n' ' ')/ listed there but read by no code: $(comm -13 <(echo "$code_keys") <(echo "$schema_keys") | tr '\n' ' ')"; fi

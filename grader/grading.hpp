@@ -165,6 +165,8 @@ bool self_checkable(const RubricTest& t);
 
 struct Stage {
     std::map<std::string, std::string> compile_error;  // lab folder -> message
+    // lab folder -> the stub's given functions the submission changed ("main() in normalize.frag")
+    std::map<std::string, std::vector<std::string>> given_changed;
     std::vector<std::string> ignored;
     std::size_t taken = 0;  // files taken from the submission (0: an empty submission)
 };
@@ -211,6 +213,9 @@ struct ProbeJob {
     fs::path dir;
     std::vector<std::string> extra_env;
     bool untrusted = false;  // the submission's code runs in it (not the reference's)
+    // Run-time files of the lab (name -> host path) in place of lab_dir's: a case's
+    // "student_files", the submission's shaders in a run of the reference's code.
+    std::map<std::string, std::string> lab_files;
 };
 
 grader::Limits probe_limits(const Work& w, const ProbeJob& job);

@@ -1,3 +1,5 @@
+#include <algorithm>
+
 #include "framework/parallel.hpp"
 #include "grader/grading.hpp"
 #include "grader/rubric_schema.hpp"
@@ -120,6 +122,17 @@ std::vector<RubricTest> load_rubric(const Config& cfg, const LabInfo& lab) {
             if (!from.is_object()) bad(at + " must be an object");
             check(from, schema::input_keys(), at, "an input");
         }
+        // The submission's shaders among the reference's: only in a run of the reference's code
+        // (the submission's code must never run beside a solution's file), and only files read
+        // at run time, never sources (the reference's library is compiled from its own).
+        for (const auto& f : c.value("student_files", json::array())) {
+            if (t.value("run_with", "submission") != "reference")
+                bad("case.student_files needs \"run_with\": \"reference\" (the submission's code must not run beside the reference's files)");
+            if (!f.is_string() || std::find(lab.files.begin(), lab.files.end(), f.get<std::string>()) == lab.files.end())
+                bad("case.student_files: " + f.dump() + " is not one of lab " + lab.folder + "'s files");
+            if (const std::string ext = fs::path(f.get<std::string>()).extension().string(); ext == ".cpp" || ext == ".hpp")
+                bad("case.student_files: " + f.dump() + " is a source file; only files read at run time (shaders) may be swapped");
+        }
         const json& cmp = t["compare"];
         if (!cmp.contains("metric")) bad("compare.\"metric\" is missing");
         if (!cmp["metric"].is_string()) bad(std::string("compare.\"metric\" must be a string, not ") + cmp["metric"].type_name());
@@ -127,6 +140,8 @@ std::vector<RubricTest> load_rubric(const Config& cfg, const LabInfo& lab) {
         const std::vector<schema::Key>* keys = schema::compare_keys(metric);
         if (!keys) bad("compare.metric '" + metric + "' is not one of vectors, scalars, texels, image, tangents, mesh");
         check(cmp, *keys, "compare", "the metric '" + metric + "'");
+        if (cmp.contains("causes"))
+            check(cmp["causes"], *schema::cause_keys(metric), "compare.causes", "causes");
         if (cmp.contains("distinctive_input"))
             check(cmp["distinctive_input"], schema::distinctive_input_keys(), "compare.distinctive_input", "distinctive_input");
         if (cmp.contains("hint_baseline") && !cmp.contains("failure_hint"))

@@ -1,5 +1,6 @@
 #include "grader/grading.hpp"
 #include "grader/attribution.hpp"
+#include "grader/given_code.hpp"
 #include "grader/grading_reference.hpp"
 #include "grader/grading_score.hpp"
 
@@ -185,7 +186,11 @@ std::optional<LabGrading::Inputs> LabGrading::compare_with_references(const Rubr
 // the test is graded: the files are compared once (by test, under `mutex`).
 std::optional<LabGrading::Inputs> LabGrading::data_is_the_references(const RubricTest& t, const Inputs& inputs) {
     // Not for the shipped data: it holds each test's run on the reference's own data only.
-    if (t.run_with != "reference" || inputs.empty() || !ref.shipped.empty()) return std::nullopt;
+    // Nor for a case that runs some of the submission's files (student_files): not the
+    // reference's run, whatever its data.
+    if (t.run_with != "reference" || inputs.empty() || !ref.shipped.empty() ||
+        t.spec.at("case").contains("student_files"))
+        return std::nullopt;
     {
         std::lock_guard<std::mutex> lock(mutex);
         if (const auto it = compared.find(t.name); it != compared.end()) return it->second;
@@ -202,9 +207,13 @@ ProbeJob LabGrading::job_in(const RubricTest& t, const json& case_spec, const st
     const fs::path dir = work / "runs" / lab.folder / folder;
     // The reference's code on the submission's data runs with the submission's
     // protections (a uid of its own, the untrusted view): that data is the student's.
-    if (t.run_with == "reference")
-        return ProbeJob{&lab, case_spec, cfg.source_dir + "/solutions/" + lab.folder, {cfg.solution_lib_dir}, inputs, dir, {}, true};
-    return ProbeJob{&lab, case_spec, (work / "labs" / lab.folder).string(), student_libs, inputs, dir, {}, true};
+    if (t.run_with == "reference") {
+        ProbeJob job{&lab, case_spec, cfg.source_dir + "/solutions/" + lab.folder, {cfg.solution_lib_dir}, inputs, dir, {}, true, {}};
+        for (const auto& f : case_spec.value("student_files", json::array()))  // the submission's shaders
+            job.lab_files[f.get<std::string>()] = (work / "labs" / lab.folder / f.get<std::string>()).string();
+        return job;
+    }
+    return ProbeJob{&lab, case_spec, (work / "labs" / lab.folder).string(), student_libs, inputs, dir, {}, true, {}};
 }
 
 // The run a test's case is made in first: its group's, or its own.
@@ -456,6 +465,9 @@ std::vector<TestResult> LabGrading::grade() {
     add_baseline_diagnostics(tests, results, output_of(student_runs), output_of(reference_runs));
     // A test that runs an earlier task's failing code says so (grader/attribution.hpp).
     grader::attribute_upstream(results);
+    // Given code changed comes before any task's mistake (grader/given_code.hpp).
+    if (const auto it = st.given_changed.find(lab.folder); it != st.given_changed.end())
+        grader::attribute_given_code(results, it->second, lab.folder);
     return results;
 }
 

@@ -80,8 +80,20 @@ ProbeStage stage_probe(Work& w, const std::vector<ProbeJob>& jobs, std::size_t g
                 st.gated_inputs.emplace_back(place, file);
             }
         }
+        // A case with files of its own (student_files) gets a lab folder of its own: the
+        // batch's other cases keep theirs.
+        std::string lab_dir = v.at("lab");
+        if (!job.lab_files.empty()) {
+            const std::string own = "lab-" + std::to_string(k);
+            for (const auto& f : lab.files) {
+                const auto given = job.lab_files.find(f);
+                const fs::path from = given != job.lab_files.end() ? fs::path(given->second) : fs::path(job.lab_dir) / f;
+                if (fs::path(f).extension() != ".cpp" && fs::is_regular_file(from)) v.file(own + "/" + f, from);
+            }
+            lab_dir = v.at(own);
+        }
         const json c = {{"kind", job.case_spec.at("kind")}, {"params", job.case_spec.value("params", json::object())},
-                        {"lab_dir", v.at("lab")}, {"inputs", inputs}};
+                        {"lab_dir", lab_dir}, {"inputs", inputs}};
         write_text(job.dir / "case.json", c.dump());
         st.dirs.push_back(run);
         st.untrusted = st.untrusted || job.untrusted;

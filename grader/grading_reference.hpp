@@ -51,7 +51,7 @@ struct Reference {
     ProbeJob job_in(const LabInfo& lab, const RubricTest& t, const std::map<std::string, std::string>& inputs,
                     const fs::path& dir) const {
         const fs::path tmp = dir.string() + ".tmp." + std::to_string(::getpid());
-        return ProbeJob{&lab, t.spec.at("case"), cfg.source_dir + "/solutions/" + lab.folder, {cfg.solution_lib_dir}, inputs, tmp, {}};
+        return ProbeJob{&lab, t.spec.at("case"), cfg.source_dir + "/solutions/" + lab.folder, {cfg.solution_lib_dir}, inputs, tmp, {}, false, {}};
     }
 
     // Graders side by side (a class graded two at a time, ctest -j) often lack the same entry

@@ -1,4 +1,5 @@
 #include "grader/grading.hpp"
+#include "grader/given_code.hpp"
 
 namespace grader {
 
@@ -123,8 +124,13 @@ void stage_files(const Config& cfg, const std::vector<LabInfo>& labs, const fs::
             }
             st.taken += bool(bytes);
             // A missing (or unusable) file counts as the shipped stub.
+            const fs::path stub = fs::path(cfg.source_dir) / "labs" / lab.folder / f;
             if (bytes) write_text(dst / f, *bytes);
-            else fs::copy_file(fs::path(cfg.source_dir) / "labs" / lab.folder / f, dst / f, fs::copy_options::overwrite_existing);
+            else fs::copy_file(stub, dst / f, fs::copy_options::overwrite_existing);
+            // Given code changed (grader/given_code.hpp): said by the lab's failing tests.
+            if (bytes)
+                for (const std::string& fn : changed_given_functions(read_file(stub), *bytes))
+                    st.given_changed[lab.folder].push_back(fn + " in " + f);
         }
     }
 }

@@ -346,7 +346,7 @@ std::size_t neighbourhood_over(const bumplab::Image& a, const bumplab::Image& b,
 // background in one picture only is at the silhouette. Says the share of each among the
 // pixels that differ by more than `tol`, and a likely cause only where one region holds 70%
 // of them (the evidence: a mistake of one term moves the pixels that term lights).
-void where_they_differ(const bumplab::Image& s, const bumplab::Image& r, int tol, Comparison& c) {
+void where_they_differ(const nlohmann::json& spec, const bumplab::Image& s, const bumplab::Image& r, int tol, Comparison& c) {
     // The background: the colour three or four of the reference's corners share (an object
     // that fills the picture to a corner leaves no background to tell).
     const int cx[4] = {0, r.width - 1, 0, r.width - 1}, cy[4] = {0, 0, r.height - 1, r.height - 1};
@@ -397,23 +397,22 @@ void where_they_differ(const bumplab::Image& s, const bumplab::Image& r, int tol
     std::string where;
     for (int k : order)
         if (count[k] >= 0.1 * total) where += (where.empty() ? "" : ", ") + percent(double(count[k]) / total) + " " + names[k];
-    c.metrics.push_back("where they differ: " + where);
+    // What the regions show goes on the "where they differ" line; the likely mistake is the
+    // cause alone, which a rubric may give in its own task's words (compare.causes).
     const auto most = [&](int k) { return count[k] >= 0.7 * total; };
+    std::string seen, key;
     if (most(ambient) && yours_brighter_unlit >= 0.7 * count[ambient])
-        c.diagnostics.push_back("yours is lit where the surface faces away from the light (N.L <= 0, where the reference shows "
-                                "the ambient term alone): the diffuse term max(N.L, 0) and the specular term must be 0 there");
+        seen = "yours is lit where the reference shows the ambient term alone (N.L <= 0)", key = "lit_facing_away";
     else if (most(ambient))
-        c.diagnostics.push_back("yours differs where the surface faces away from the light (N.L <= 0), where the reference "
-                                "shows the ambient term alone: is the ambient term added as given?");
+        seen = "yours differs where the reference shows the ambient term alone (N.L <= 0)", key = "ambient";
     else if (yours_unlit >= 0.7 * total)
-        c.diagnostics.push_back("yours shows the ambient term alone where the reference is lit: N.L is 0 or below there in "
-                                "yours, so the normal N or the light vector L points the wrong way (or is zero)");
+        seen = "yours is unlit (N.L <= 0) where the reference is lit", key = "unlit";
     else if (most(highlight))
-        c.diagnostics.push_back("the pictures differ in the highlights: the specular term (the half-angle vector H, "
-                                "max(N.H, 0), its exponent)");
+        seen = "most of it in the highlights", key = "highlights";
     else if (most(silhouette))
-        c.diagnostics.push_back("the object's outline is not the reference's: its shape (the positions, the triangles, the "
-                                "vertex shader's gl_Position), not its lighting");
+        seen = "the object's outline is not the reference's", key = "outline";
+    c.metrics.push_back("where they differ: " + where + (seen.empty() ? "" : "; " + seen));
+    if (!key.empty()) c.diagnostics.push_back(cause(spec, key));
 }
 
 Comparison compare_image(const nlohmann::json& spec, const Output& st, const Output& ref) {
@@ -460,7 +459,7 @@ Comparison compare_image(const nlohmann::json& spec, const Output& st, const Out
             same_as_corner += texel_diff(s, x, y, s, 0, 0) <= 2;
         }
     ls /= n, lr /= n;
-    if (same_as_corner <= 0.999 * n && spec.value("regions", "lit") == "lit" && radius == 0) where_they_differ(s, r, tol, c);
+    if (same_as_corner <= 0.999 * n && spec.value("regions", "lit") == "lit" && radius == 0) where_they_differ(spec, s, r, tol, c);
     if (same_as_corner > 0.999 * n) c.diagnostics.push_back("the render is one flat colour: nothing was drawn or lit");
     else if (ls < 0.8 * lr) c.diagnostics.push_back("the render is darker than the reference (mean luminance " + num(ls) + " vs " + num(lr) + ")");
     else if (ls > 1.25 * lr) c.diagnostics.push_back("the render is brighter than the reference (mean luminance " + num(ls) + " vs " + num(lr) + ")");

@@ -199,10 +199,13 @@ Comparison compare_tangents(const nlohmann::json& spec, const Output& st, const 
         return c;
     }
     if (zero_wrong > 0)
-        c.diagnostics.push_back(std::to_string(zero_wrong) + " of " + N + " tangents are zero vectors where the reference's are not");
+        // Raw directions (sdir, tdir, their sums) are no tangents yet: named as what they are.
+        c.diagnostics.push_back(std::to_string(zero_wrong) + " of " + N +
+                                (spec.value("unit", true) ? " tangents are zero vectors" : " directions are zero") +
+                                " where the reference's are not");
     if (negated > 0.1 * fn)
         c.diagnostics.push_back("tangents are the negation of the reference on " + percent(negated / fn) + " of " + what +
-                                " (a sign flipped: the determinant, the order of the edges, or T along -s)");
+                                " (" + cause(spec, "negated") + ")");
     if (swapped > 0.5 * fn)
         c.diagnostics.push_back("T and B swapped on " + percent(swapped / fn) + " of " + what +
                                 ": the tangent is the reference's bitangent (sdir and tdir exchanged?)");
@@ -225,7 +228,7 @@ Comparison compare_tangents(const nlohmann::json& spec, const Output& st, const 
                                 num(min_len, 3) + " to " + num(max_len, 3) + "): normalize missing");
     if (wrong_length > 0.1 * fn)
         c.diagnostics.push_back("right directions but other lengths on " + percent(wrong_length / fn) + " of " + what +
-                                " (the 1 / det factor, or each triangle's direction normalized before adding?)");
+                                " (" + cause(spec, "wrong_length") + ")");
     if (w_flipped > 0.05 * fn) {
         std::string d = "handedness flipped on " + percent(w_flipped / fn) + " of " + what;
         if (w_always_plus == w_flipped) d += ": w = +1 where the reference has -1 (is w computed at all?)";

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "grader/metrics.hpp"
+#include "grader/rubric_schema.hpp"
 
 namespace grader::metrics_detail {
 
@@ -20,6 +21,15 @@ namespace grader::metrics_detail {
 inline void stub_output(Comparison& c, const char* what) {
     c.diagnostics.push_back(what);
     c.stub_like = true;
+}
+
+// The likely cause a test names for a finding `key` (compare.causes), or the metric's general
+// one (rubric_schema.cpp, cause_keys: the one place both are written).
+inline std::string cause(const nlohmann::json& spec, const std::string& key) {
+    if (spec.contains("causes") && spec["causes"].contains(key)) return spec["causes"][key].get<std::string>();
+    for (const rubric_schema::Key& k : *rubric_schema::cause_keys(spec.value("metric", std::string())))
+        if (k.name == key) return k.default_value;
+    return "";
 }
 
 inline std::string percent(double f) {

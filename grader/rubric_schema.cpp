@@ -51,6 +51,10 @@ const Key partial_credit = {"partial_credit", T::boolean, "false",
                             "otherwise a failed test scores 0 (needs groups and partial_credit_note)"};
 const Key partial_credit_note = {"partial_credit_note", T::string, "",
                                  "why this test's groups are scored apart (required beside partial_credit: true)"};
+const Key causes = {
+    "causes", T::object, "",
+    "the likely causes this test's failures name, in place of the metric's general ones (below): "
+    "in the words of the task the test checks, so that no cause of another task is named"};
 const Key distinctive_input = {
     "distinctive_input", T::object, "",
     "this test renders its baseline's case with one input changed (below)"};
@@ -109,6 +113,7 @@ std::map<std::string, std::vector<Key>> metric_keys() {
                "(ambient only, highlights, the rest of the lit surface, the silhouette); none: a "
                "view of colours that are no lighting (a vector as a colour, a wireframe)",
                {"lit", "none"}),
+        causes,
         distinctive_input,
     };
     m["tangents"] = {
@@ -141,6 +146,7 @@ std::map<std::string, std::vector<Key>> metric_keys() {
         {"tdir", T::boolean, "false",
          "the per-triangle directions to recognise are tdir, not sdir"},
         {"items", T::string, "vertices", "what an item is called in the messages"},
+        causes,
         groups,
         group_names,
         pass_fraction("the fraction of items that must be right to pass"),
@@ -273,6 +279,9 @@ const std::vector<Key>& case_keys() {
         {"params", T::object, "{}", "the case's parameters, as that probe reads them"},
         {"inputs", T::object, "{}",
          "outputs of other tests given to the case, by the name the scene reads (below)"},
+        {"student_files", T::array, "[]",
+         "with run_with reference: these run-time files of the lab (shaders) are the submission's, "
+         "the others the reference's (a test of one shader alone)"},
         {"cpu_seconds", T::number, "10", "the probe's CPU limit"},
         {"wall_seconds", T::number, "20", "the probe's wall-clock limit"},
     };
@@ -286,6 +295,30 @@ const std::vector<Key>& input_keys() {
         required("output", T::string, "that test's output"),
     };
     return keys;
+}
+
+const std::vector<Key>* cause_keys(const std::string& metric) {
+    static const std::map<std::string, std::vector<Key>> keys = {
+        {"tangents",
+         {{"negated", T::string, "a sign flipped: the determinant, the order of the edges, or T along -s",
+           "the cause named when the tangents are the reference's negated"},
+          {"wrong_length", T::string, "the 1 / det factor, or each triangle's direction normalized before adding?",
+           "the cause named when the directions are right and the lengths are not"}}},
+        {"image",
+         {{"lit_facing_away", T::string,
+           "the diffuse term max(N.L, 0) and the specular term must be 0 where the surface faces away from the light",
+           "the cause named when yours is lit where the reference shows the ambient term alone"},
+          {"ambient", T::string, "is the ambient term added as given?",
+           "the cause named when the pictures differ where the reference shows the ambient term alone"},
+          {"unlit", T::string, "N.L is 0 or below there in yours: the normal N or the light vector L points the wrong way (or is zero)",
+           "the cause named when yours is unlit where the reference is lit"},
+          {"highlights", T::string, "the specular term (the half-angle vector H, max(N.H, 0), its exponent)",
+           "the cause named when the pictures differ in the highlights"},
+          {"outline", T::string, "its shape (the positions, the triangles, the vertex shader's gl_Position), not its lighting",
+           "the cause named when the pictures differ at the object's outline"}}},
+    };
+    const auto it = keys.find(metric);
+    return it == keys.end() ? nullptr : &it->second;
 }
 
 const std::vector<Key>& distinctive_input_keys() {
@@ -388,6 +421,8 @@ std::string markdown() {
         part("`compare`, `" + metric + "`", own);
     }
     part("`compare.distinctive_input`", distinctive_input_keys());
+    part("`compare.causes`, `tangents`", *cause_keys("tangents"));
+    part("`compare.causes`, `image`", *cause_keys("image"));
     return s.str();
 }
 

@@ -35,6 +35,8 @@ const std::vector<Key>& rubric_keys();             // the file's top level
 const std::vector<Key>& test_keys();               // each entry of "tests"
 const std::vector<Key>& case_keys();               // a test's "case"
 const std::vector<Key>& input_keys();              // each entry of case.inputs
+// The keys of compare.causes for a metric (tangents, image), or nullptr where it has none.
+const std::vector<Key>* cause_keys(const std::string& metric);
 const std::vector<Key>& distinctive_input_keys();  // compare.distinctive_input
 // A test's compare object under `metric`: the keys every metric has and the metric's own;
 // nullptr for a metric the grader does not have.

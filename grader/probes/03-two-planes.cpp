@@ -7,10 +7,12 @@
 //   planes       the scene's four rotations, built as the scene builds them (the student's B
 //                and matrix): "rotations", 4 x 9 floats in GLM's column order, which a render
 //                case of another tree takes as its input "rotations" (scene.cpp)
-//   render       the scene (probe::render_case)
+//   render       the scene (probe::render_case); "flat_normal_map": true, a flat normal map
+//                in place of the bricks'
 #include <cmath>
 #include <random>
 
+#include "common/common.hpp"
 #include "framework/error.hpp"
 #include "grader/probe.hpp"
 #include "lab03.hpp"
@@ -97,7 +99,13 @@ void lab_probe(const probe::Case& c, probe::Writer& out) {
         }
         out.floats("rotations", m, 9);
     } else if (c.kind == "render") {
-        probe::render_case(c, out);
+        // "flat_normal_map": true: the render uses a flat normal map (scenes/common, every
+        // texel (128, 128, 255)) in place of the bricks', written beside the outputs.
+        if (!c.params.value("flat_normal_map", false)) return probe::render_case(c, out);
+        probe::Case with_map = c;
+        with_map.inputs["normal_map"] = out.dir() + "/given-normal-map.png";
+        bumplab::write_png(with_map.inputs["normal_map"], common::flat_normal_map_image(64));
+        probe::render_case(with_map, out);
     } else {
         throw bumplab::Error("lab 03 probe: unknown case kind '" + c.kind + "'");
     }

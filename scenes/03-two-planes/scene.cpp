@@ -96,7 +96,11 @@ public:
             meshes_.emplace_back(m);
             frames_.emplace_back(m, 1.2f);
         }
-        normal_map_.emplace(common::brick_normal_map());
+        // The grader may hand in a normal map (a PNG) in place of the bricks': a flat one, whose
+        // bump-mapped picture is the flat planes' (its expansion and N alone are seen).
+        const std::string map = ctx.input("normal_map");
+        normal_map_.emplace(map.empty() ? common::brick_normal_map()
+                                        : bumplab::Texture::from_image(bumplab::read_png(map, 3)));
         // The student's frame and rotation (L03.T1, L03.T2), one per plane, made here and not
         // in draw(): the lab's code runs in init() only, so that every frame of one init
         // shows the same (the grader renders several views after one init).

@@ -37,6 +37,15 @@ inline bumplab::Texture brick_normal_map() {
     return bumplab::Texture::from_image(brick_normal_map_image());
 }
 
+// A flat normal map, a controlled input for the grader's renders: every texel (128, 128, 255),
+// the normal (0, 0, 1) once expanded (to within 0.4 degrees), so that a bump-mapped render
+// with it is the render with bump mapping off.
+inline bumplab::Image flat_normal_map_image(int size) {
+    bumplab::Image img(size, size, 3);
+    for (std::size_t i = 0; i < img.pixels.size(); i += 3) img.pixels[i] = 128, img.pixels[i + 1] = 128, img.pixels[i + 2] = 255;
+    return img;
+}
+
 // A normal map of random normals, a controlled input for the grader's renders: size x size
 // texels, each normal tilted from +z by up to max_tilt_deg (uniform in cos), at a random
 // azimuth, stored as the nearest byte to 127.5 + 127 n. Seen at a grazing angle, such normals

@@ -349,11 +349,16 @@ def diagnostic_text(output):
 LIKELY = re.compile(r"^\s*likely mistake: ")
 
 
+QUOTED_TEST = re.compile(r'"L\d\d\.T\d+ [^"]*"')
+
+
 def cause_text(output):
     """The lines of a test's output that claim a cause: its likely mistakes. Not the "wrong:"
     line (the rubric's quantity, the same whatever the mistake) nor "where they differ:" (a
-    place in the reference's picture, not a cause)."""
-    return "\n".join(line for line in output.split("\n") if LIKELY.match(line))
+    place in the reference's picture, not a cause). A test's name quoted in a line ('it needs
+    the output 'mesh' of "L04.T4 the mesh's positions ..."') points at that test; its words
+    are no cause, so they are left out."""
+    return "\n".join(QUOTED_TEST.sub('"a test"', line) for line in output.split("\n") if LIKELY.match(line))
 
 
 def naming(m, verdict, other_words):
@@ -377,15 +382,16 @@ def naming(m, verdict, other_words):
 
 def distinctive_words(quantities, lab):
     """{task: [words]} of each task of the lab, without the words that two tasks share (those name
-    no one task)."""
+    no one task). Shared also means found in another task's word: lab 03's L03.T4 has "eye" and
+    its L03.T3 "eye vector", so a text saying "eye vector" holds both, and "eye" names neither."""
     per_task = {}
     for r in quantities.get(lab, []):
         if r["task"] != "unknown":
             per_task.setdefault(r["task"], set()).update(w.lower() for w in r["words"])
     out = {}
     for task, words in per_task.items():
-        shared = set().union(*(v for t, v in per_task.items() if t != task)) if len(per_task) > 1 else set()
-        out[task] = sorted(words - shared)
+        others = set().union(*(v for t, v in per_task.items() if t != task)) if len(per_task) > 1 else set()
+        out[task] = sorted(w for w in words if w not in others and not any(words_found([w], o) for o in others))
     return out
 
 
