@@ -14,6 +14,8 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# build/compile_commands.json: what tools/house_check.py parses each source with.
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 # ccache, where it is installed (./bumplab test installs it). Its folder is the user's own
 # (`ccache -k cache_dir`, ~/.cache/ccache), so a second clone of the project, a CI run on a
@@ -125,8 +127,8 @@ add_subdirectory(framework)
 include(cmake/AddLab.cmake)
 # The instructors' code beyond solutions/ (lab 05's method on threads), where the tree has it:
 # a student kit does not.
-if(EXISTS ${CMAKE_SOURCE_DIR}/reference/CMakeLists.txt)
-  add_subdirectory(reference)
+if(EXISTS ${CMAKE_SOURCE_DIR}/tangents/CMakeLists.txt)
+  add_subdirectory(tangents)
 endif()
 add_subdirectory(scenes)
 if(BUMPLAB_WITH_GRADER)
@@ -151,6 +153,19 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/tools/windows/test_tools.py)
   endif()
   add_test(NAME "portable: framework, scenes, labs and solutions call nothing beyond OpenGL 4.1 core"
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tools/gl41_check.py ${CMAKE_SOURCE_DIR} ${BUMPLAB_GL_XML})
+endif()
+# The house's shape (tools/house_check.py, docs/architecture.md): functions and files within
+# their sizes, read by clang's parser with this build's compile_commands.json, and #include
+# lines that run down the parts only. Instructors' tree only (a student kit has no tools/).
+if(EXISTS ${CMAKE_SOURCE_DIR}/tools/house_check.py)
+  add_test(NAME "house: no function over 100 lines, no file over 600"
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tools/house_check.py --build ${CMAKE_BINARY_DIR}
+            --source ${CMAKE_SOURCE_DIR} --only sizes)
+  set_tests_properties("house: no function over 100 lines, no file over 600" PROPERTIES
+    SKIP_REGULAR_EXPRESSION "bumplab-skip:")
+  add_test(NAME "house: includes run down the parts only"
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tools/house_check.py --build ${CMAKE_BINARY_DIR}
+            --source ${CMAKE_SOURCE_DIR} --only arrows)
 endif()
 if(EXISTS ${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)  # ./bumplab bench (not tests)

@@ -3,7 +3,7 @@
 
 On one generated grid (2M triangles; --quick: 250k), in the same run: our MikkTSpace
 (framework/mikktspace.hpp) on 1 thread and on every core, per corner and with the per-vertex
-output and its splits; our Lengyel generator (reference/tangents.hpp) on the same mesh; and
+output and its splits; our Lengyel generator (tangents/tangents.hpp) on the same mesh; and
 MikkTSpace's WebAssembly build (npm mikktspace, tools/mikktspace-peer/peer.js --time) under
 node on the same corners, with the ratio. Without node or the package the peer's rows say why.
 """
@@ -65,7 +65,7 @@ def main():
         f"1 thread {fmt(mtri / r['mikk_1'])} Mtri/s",
         f"generate_mikktspace: {fmt(r['mikk_n'])} s, {r['added_vertices']} vertices added; {best}; {load}")
     row(f"mikktspace {size}, time / our Lengyel's, 1 thread", r["mikk_corners_1"] / r["lengyel_1"], "x", None,
-        None, f"reference/tangents.hpp on the same mesh; {load}")
+        None, f"tangents/tangents.hpp on the same mesh; {load}")
     if peer is None:
         row(f"mikktspace {size}, WebAssembly MikkTSpace / ours", None, "x", None, None,
             "node or tools/mikktspace-peer/node_modules missing (./bumplab build installs it)")

@@ -1,5 +1,5 @@
 // MikkTSpace's cost (framework/mikktspace.hpp) on one generated mesh, beside our Lengyel
-// generator (reference/tangents.hpp) on the same mesh, and the mesh's corners written for the
+// generator (tangents/tangents.hpp) on the same mesh, and the mesh's corners written for the
 // WebAssembly peer (tools/mikktspace-peer/peer.js --time), which bench/mikktspace.py times in
 // the same run. Plain timings, the best of REPEATS calls (the least disturbed on a shared
 // machine); one JSON object on stdout:
@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "framework/mikktspace.hpp"
-#include "reference/tangents.hpp"
+#include "tangents/tangents.hpp"
 #include "meshes.hpp"
 
 namespace {

@@ -60,7 +60,7 @@ def main():
     args = parse_args(__doc__.splitlines()[0])
     exe = os.path.join(args.build, "bin", "tangents_bench")
     if not os.path.exists(exe):
-        log(f"tangents: {exe} is missing (does the build have libbenchmark-dev and reference/tangents.cpp?)")
+        log(f"tangents: {exe} is missing (does the build have libbenchmark-dev and tangents/tangents.cpp?)")
         return 1
     repetitions = 2 if args.quick else 3
     cmd = [exe, "--benchmark_format=json", f"--benchmark_repetitions={repetitions}",

@@ -1,4 +1,4 @@
-// Benchmarks of bumplab::generate_tangents (reference/tangents.hpp) with Google Benchmark, and
+// Benchmarks of bumplab::generate_tangents (tangents/tangents.hpp) with Google Benchmark, and
 // in the same run its two baselines on the same meshes:
 //   straightforward/MESH        lab 05's reference (solutions/05-lengyel): lab05::accumulate,
 //                               then lab05::vertex_tangent per vertex, one thread
@@ -32,7 +32,7 @@
 #include "framework/error.hpp"
 #include "framework/meshio.hpp"
 #include "framework/parallel.hpp"
-#include "reference/tangents.hpp"
+#include "tangents/tangents.hpp"
 #include "meshes.hpp"
 #if BUMPLAB_BENCH_STRAIGHTFORWARD
 #include "lab05.hpp"

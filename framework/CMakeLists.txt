@@ -43,7 +43,7 @@ target_compile_options(bumplab_meshio PRIVATE -Wall -Wextra)
 set_target_properties(bumplab_meshio PROPERTIES POSITION_INDEPENDENT_CODE ON)  # in liblabNN_probe.so
 
 # --- MikkTSpace tangents (mikktspace.hpp): glTF's default method, beside Lengyel's for lab 05's
-# comparison. Instructors' copy only, like reference/tangents.cpp: a student kit has no target.
+# comparison. Instructors' copy only, like tangents/tangents.cpp: a student kit has no target.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mikktspace.cpp)
   add_library(bumplab_mikktspace STATIC mikktspace.cpp)
   target_link_libraries(bumplab_mikktspace PUBLIC bumplab_core)  # threads: parallel_for

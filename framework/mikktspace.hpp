@@ -2,7 +2,7 @@
 // Substance and xNormal bake normal maps against, written here from Morten Mikkelsen's thesis
 // ("Simulation of Wrinkled Surfaces Revisited", 2008) and the documented behaviour of his
 // reference implementation, so that a normal map baked with MikkTSpace is decoded with the
-// tangent frames it was encoded with. Instructors' copy only, like reference/tangents.hpp.
+// tangent frames it was encoded with. Instructors' copy only, like tangents/tangents.hpp.
 //
 //   bumplab::Mesh m = bumplab::read_mesh("scan.glb");
 //   bumplab::generate_mikktspace(m);           // may add vertices (see "Splits" below)

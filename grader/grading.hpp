@@ -178,7 +178,7 @@ fs::path find_labs_root(const fs::path& submission);
 // The headers a lab's compile may include, relative to source_dir: the lab's header
 // (scenes/NN-topic/labNN.hpp), those of the labs it uses and the precompiled header's
 // (grader/student_pch.hpp), and what they include, found as the compiler would; nothing else
-// of the repository. reference/tangents.hpp and mikktspace.hpp (the reference's generators,
+// of the repository. tangents/tangents.hpp and mikktspace.hpp (the reference's generators,
 // which the student kit leaves out) are not among them: no lab header includes them.
 std::vector<std::string> compile_headers(const Config& cfg, const LabInfo& lab);
 

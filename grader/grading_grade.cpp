@@ -49,7 +49,7 @@ namespace {
 // the report. The plan (run folders, views, waves, batches) is grading_plan.hpp's.
 class LabGrading {
 public:
-    LabGrading(Work& w, const Options& opt, const Stage& st, Reference& ref, std::mutex& mutex, const LabInfo& lab,
+    LabGrading(Work& w, const Options& opt, const Stage& st, ReferenceRuns& ref, std::mutex& mutex, const LabInfo& lab,
                int jobs, const fs::path& out)
         : w(w), cfg(w.cfg), opt(opt), st(st), ref(ref), mutex(mutex), lab(lab), jobs(jobs), work(w.root), out(out) {}
 
@@ -60,7 +60,7 @@ private:
     const Config& cfg;
     const Options& opt;
     const Stage& st;
-    Reference& ref;
+    ReferenceRuns& ref;
     std::mutex& mutex;  // guards the maps of finished runs below (shared by the labs graded side by side)
     const LabInfo& lab;
     const int jobs;
@@ -483,7 +483,7 @@ grader::Report grade(Work& w, const Options& opt) {
         std::cerr << "bumplab_grader: " << fs::path(opt.submission).string() << ": " << note << "\n";
     }
     // BUMPLAB_REFERENCE_CACHE: another cache folder (./bumplab bench times a cold one).
-    Reference ref{w, opt.shipped_reference,
+    ReferenceRuns ref{w, opt.shipped_reference,
                   !w.settings.reference_cache.empty() ? fs::path(w.settings.reference_cache)
                                                       : fs::path(cfg.build_dir) / "grader" / "reference-cache"};
     report.notes.push_back(w.sandbox.note());  // which sandbox: bubblewrap, limits only, or none

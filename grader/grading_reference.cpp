@@ -50,7 +50,7 @@ std::string shipped_folder(const json& index, const LabInfo& lab, const RubricTe
 
 int make_reference(Work& w, const fs::path& out_dir) {
     const Config& cfg = w.cfg;
-    Reference ref{w, {}, fs::path(cfg.build_dir) / "grader" / "reference-cache"};
+    ReferenceRuns ref{w, {}, fs::path(cfg.build_dir) / "grader" / "reference-cache"};
     // The folder is replaced whole: only one that holds reference data (or nothing) is.
     if (fs::exists(out_dir) && !fs::is_empty(out_dir) && !fs::exists(out_dir / "index.json"))
         throw bumplab::Error(out_dir.string() + " is not reference data (it has files but no index.json), so it is not replaced",

@@ -1,8 +1,8 @@
-// The reference's outputs of a lab's tests (grader/grading_reference.cpp): the shipped data of
+// The reference runs of a lab's tests (grader/grading_reference.cpp): the shipped data of
 // the self-check (grader/reference/, written by make_reference), or the reference cache
 // (computed from solutions/, by a hash of what makes them), shared by graders side by side.
 //
-//   grader::Reference ref{work, "", build / "grader" / "reference-cache"};
+//   grader::ReferenceRuns ref{work, "", build / "grader" / "reference-cache"};
 //   const grader::ProbeRun r = ref.get(lab, test, {});   // cached, or run now and cached
 #pragma once
 #include "grader/grading.hpp"
@@ -21,11 +21,11 @@ std::string shipped_folder(const json& index, const LabInfo& lab, const RubricTe
 // The reference outputs of one test: from the shipped data (check), or computed from
 // solutions/ and cached by a hash of the solution files, the probe and its scenes' files, the
 // case and the renderer.
-// Removes the cache's unfinished entries (DIR.tmp.PID, grader/grading.hpp's Reference::job)
+// Removes the cache's unfinished entries (DIR.tmp.PID, grader/grading.hpp's ReferenceRuns::job)
 // left by a grader that was killed: those whose process is gone.
 void sweep_unfinished(const fs::path& cache);
 
-struct Reference {
+struct ReferenceRuns {
     Work& w;
     fs::path shipped;  // non-empty: use grader/reference data only
     fs::path cache;

@@ -31,7 +31,7 @@ add_lab(05-lengyel
   PROBE 05-lengyel.cpp)
 # `bumplab tangents`: lab 05's tangents on any mesh file, one executable per tree (tangents,
 # tangents_solution); and the Khronos glTF validator on what the reference exports. The
-# reference's runs reference/tangents.hpp (lab 05's method on threads) where the framework has it;
+# reference's runs tangents/tangents.hpp (lab 05's method on threads) where the framework has it;
 # both run framework/mikktspace.hpp with --method mikktspace where it is.
 foreach(tree "" _solution)
   if(TARGET lab05${tree}_code)
@@ -75,15 +75,15 @@ add_lab(06-glusphere
   USES 05
   PROBE 06-glusphere.cpp)
 
-# Lab 05's reference against lab 04's analytic torus tangents (figures in the lab 05 handout).
+# Lab 05's solution against lab 04's analytic torus tangents (figures in the lab 05 handout).
 if(TARGET lab04_solution_code AND TARGET lab05_solution_code)
   add_executable(torus_compare_test 05-lengyel/torus_compare_test.cpp)
   target_link_libraries(torus_compare_test PRIVATE lab04_solution_code lab05_solution_code bumplab_test_main)
-  doctest_discover_tests(torus_compare_test TEST_PREFIX "reference: ")
+  doctest_discover_tests(torus_compare_test TEST_PREFIX "solution: ")
 endif()
 # The labs' meshes as the solutions export them (cmake/ExportMeshes.cmake), for the tests that
 # compare tangent generators on real meshes (framework/mikktspace_test.cpp,
-# reference/tangents_test.cpp): the fixture lab_meshes.
+# tangents/tangents_test.cpp): the fixture lab_meshes.
 if(TARGET lab04_solution AND TARGET lab05_solution AND TARGET lab06_solution)
   add_test(NAME "solutions: the labs' meshes, exported for the tangent comparisons"
     COMMAND ${CMAKE_COMMAND} -DLAB04=$<TARGET_FILE:lab04_solution> -DLAB05=$<TARGET_FILE:lab05_solution>

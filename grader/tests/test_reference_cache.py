@@ -111,7 +111,7 @@ def main():
             sys.exit(f"changed probe: {len(new)} new entries for {tests} tests: references made by the old probe were used")
         # 4. Two graders at once, the probe changed again (every entry missing for both): each
         # entry is made by one of them while the other waits for it (grader/grading.hpp,
-        # Reference::claim), so the two make as many probe runs as one cold grading and one
+        # ReferenceRuns::claim), so the two make as many probe runs as one cold grading and one
         # warm one, not as two cold ones.
         with open(probe, "ab") as f:
             f.write(b"\0")

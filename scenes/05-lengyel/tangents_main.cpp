@@ -4,9 +4,9 @@
 // --method lengyel (the default, the lab's method), in two builds (scenes/CMakeLists.txt):
 // `tangents` runs the student's lab 05 code, as the handout promises ("your tangents on any
 // mesh file"); `tangents_solution`, the reference, runs bumplab::generate_tangents
-// (reference/tangents.hpp), lab 05's method on threads for meshes of millions of triangles,
-// equal to lab 05's reference within 1e-5 (reference/tangents_test.cpp), with --threads N.
-// Without reference/tangents.cpp it runs lab 05's reference.
+// (tangents/tangents.hpp), lab 05's method on threads for meshes of millions of triangles,
+// equal to lab 05's reference within 1e-5 (tangents/tangents_test.cpp), with --threads N.
+// Without tangents/tangents.cpp it runs lab 05's reference.
 // --method mikktspace: MikkTSpace, glTF's default (framework/mikktspace.hpp), in both builds
 // where the framework has it (not in a student kit), on --threads N; it may add vertices
 // where one vertex's corners get two frames (a mirror seam), and says how many.
@@ -17,7 +17,7 @@
 #include "framework/meshio.hpp"
 #include "lab05.hpp"
 #if BUMPLAB_FAST_TANGENTS
-#include "reference/tangents.hpp"
+#include "tangents/tangents.hpp"
 #endif
 #if BUMPLAB_MIKKTSPACE
 #include "framework/mikktspace.hpp"

@@ -36,7 +36,7 @@ sys.path.insert(0, HERE)
 import leaks  # noqa: E402
 
 # Top-level entries of the kit; everything else of the tree stays out (and is listed): solutions/,
-# reference/ (the fast Lengyel generator: lab 05's answer on threads), tools/, bench/, fuzz/.
+# tangents/ (the fast Lengyel generator: lab 05's answer on threads), tools/, bench/, fuzz/.
 TOP_FILES = [".clang-format", ".editorconfig", ".gitignore", "CMakeLists.txt", "CMakePresets.json", "README.md",
              "vcpkg.json", "bumplab"]  # bumplab last: build_kit copies it first, the others after
 TOP_DIRS = ["cmake", "docs", "framework", "grader", "labs", "scenes"]

@@ -95,7 +95,7 @@ def rubric_tests(rubric_dir):
 
 def check_contents(root, kit):
     problems = []
-    for d in ("solutions", "reference", "grader/tests", ".ci", "tools", ".git"):
+    for d in ("solutions", "tangents", "grader/tests", ".ci", "tools", ".git"):
         if os.path.exists(os.path.join(kit, d)):
             problems.append("the kit has %s/" % d)
     # Every path make_kit leaves out (the fast Lengyel and the MikkTSpace generators among them:
@@ -103,7 +103,7 @@ def check_contents(root, kit):
     for rel in EXCLUDED:
         if os.path.exists(os.path.join(kit, rel)):
             problems.append("the kit has %s, which make_kit.py leaves out (%s)" % (rel, EXCLUDED[rel]))
-    for rel in ("framework/mikktspace.cpp", "framework/tangents.cpp", "reference/tangents.cpp"):
+    for rel in ("framework/mikktspace.cpp", "framework/tangents.cpp", "tangents/tangents.cpp"):
         if os.path.exists(os.path.join(kit, rel)):
             problems.append("the kit has %s" % rel)
     # No file of solutions/ or of the corpus, whole (short shaders included).

@@ -1,4 +1,4 @@
-# reference/: the instructors' code beyond solutions/, kept out of framework/ and out of the
+# tangents/: the instructors' code beyond solutions/, kept out of framework/ and out of the
 # student kit (tools/student-kit/make_kit.py leaves the folder out): lab 05's Lengyel method on
 # threads, for meshes of millions of triangles (tangents.hpp). It is lab 05's answer, so it
 # depends on the framework and, in its test, on the labs; nothing in framework/ depends on it.

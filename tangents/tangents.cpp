@@ -7,7 +7,7 @@
 //   3. finish:     thread k turns its vertices' sums into tangents (Gram-Schmidt, w), four
 //                  vertices at a time with SSE2 (x86-64's baseline) where there is SSE2.
 // The join between 2 and 3 is needed because phase 3 overwrites the w slots holding the lists.
-#include "reference/tangents.hpp"
+#include "tangents/tangents.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -2,8 +2,8 @@
 // solutions/05-lengyel, on the labs' meshes, the grader's test meshes and meshes with
 // degenerate triangles, for 1, 2 and 3 threads; its determinism; its spill lists and their
 // rescan fallback; its errors. The comparisons with the reference are compiled where the
-// solutions are (BUMPLAB_LAB_REFERENCE, reference/CMakeLists.txt); the rest always.
-#include "reference/tangents.hpp"
+// solutions are (BUMPLAB_LAB_REFERENCE, tangents/CMakeLists.txt); the rest always.
+#include "tangents/tangents.hpp"
 
 #include <doctest/doctest.h>
 
