@@ -36,7 +36,7 @@ set_target_properties(bumplab_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # --- Mesh files (meshio.hpp): OBJ and glTF in, glTF out. Pure, but apart from the core because
 # of its Debian libraries: libtinyobjloader-dev, libtinygltf-dev (with nlohmann-json3-dev),
 # found by cmake/Dependencies.cmake.
-add_library(bumplab_meshio STATIC meshio.cpp)
+add_library(bumplab_meshio STATIC meshio.cpp meshio_obj.cpp meshio_gltf_read.cpp meshio_gltf_write.cpp)
 target_link_libraries(bumplab_meshio PUBLIC bumplab_core
   PRIVATE tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
 target_compile_options(bumplab_meshio PRIVATE -Wall -Wextra)

@@ -73,7 +73,8 @@ add_library(san_core STATIC
   ${SRC}/framework/error.cpp ${SRC}/framework/image.cpp ${SRC}/framework/mesh.cpp
   ${SRC}/framework/camera.cpp ${SRC}/framework/options.cpp ${SRC}/framework/parallel.cpp
   ${SRC}/framework/platform.cpp
-  ${SRC}/framework/meshio.cpp third_party_stb.cpp third_party_tinyobj.cpp third_party_tinygltf.cpp)
+  ${SRC}/framework/meshio.cpp ${SRC}/framework/meshio_obj.cpp ${SRC}/framework/meshio_gltf_read.cpp
+  ${SRC}/framework/meshio_gltf_write.cpp third_party_stb.cpp third_party_tinyobj.cpp third_party_tinygltf.cpp)
 target_include_directories(san_core PUBLIC ${SRC} ${STB_INCLUDE_DIRS} ${TINYOBJ_INCLUDE} ${TINYGLTF_INCLUDE})
 find_package(ZLIB REQUIRED)  # image.cpp's fast PNG writer
 find_package(Threads REQUIRED)  # parallel.cpp
