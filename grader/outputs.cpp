@@ -81,106 +81,145 @@ bumplab::Mesh mesh_from_arrays(const std::string& name, const std::map<std::stri
     return m;
 }
 
+// The probe's manifest.json, parsed: present, at most 16 levels deep, JSON, with an "outputs"
+// object of at most caps.outputs entries; else null, with out.error saying why.
+std::optional<nlohmann::json> read_manifest(const fs::path& root, const std::string& sub, const untrusted::Caps& caps,
+                                            ProbeOutputs& out) {
+    std::optional<std::string> text;
+    try {
+        text = untrusted::read_if_present(root, sub + "/manifest.json", caps.manifest_bytes);
+    } catch (const untrusted::Refused& e) {
+        out.error = e.what();
+        return std::nullopt;
+    }
+    if (!text) {
+        out.error = "the probe wrote no manifest.json (did the code exit early?)";
+        return std::nullopt;
+    }
+    // The parser keeps a stack of that depth: a megabyte of '[' is refused before it is parsed.
+    if (bumplab::json_nesting(*text, 16) > 16) {
+        out.error = "manifest.json nests its values more than 16 deep";
+        return std::nullopt;
+    }
+    nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
+    if (j.is_discarded()) {
+        out.error = "manifest.json is not valid JSON";
+        return std::nullopt;
+    }
+    if (!j.is_object() || !j.contains("outputs") || !j["outputs"].is_object()) {
+        out.error = "manifest.json has no \"outputs\" object";
+        return std::nullopt;
+    }
+    if (j["outputs"].size() > caps.outputs) {
+        out.error = "manifest.json lists " + std::to_string(j["outputs"].size()) + " outputs, more than the " +
+                    std::to_string(caps.outputs) + " the grader reads";
+        return std::nullopt;
+    }
+    return j;
+}
+
+// One case's outputs read one by one, each within the case's caps and the grading's; an
+// output that breaks a rule throws Error, which read_outputs makes the case's error.
+struct OutputReader {
+    const fs::path& root;
+    const std::string& sub;  // the run folder's out/, under root
+    const untrusted::Caps& caps;
+    std::set<std::string> files;  // each file once: one small PNG listed a thousand times is one image
+    std::uint64_t data_bytes = 0, pixels = 0;
+
+    // The grading's cap: what this case reads is added before it is read.
+    void spend(std::uint64_t bytes) const {
+        if (!caps.spent) return;
+        if (caps.spent->fetch_add(bytes) + bytes > caps.grading_bytes)
+            throw bumplab::Error("your code's outputs in this grading hold more than " +
+                                 std::to_string(caps.grading_bytes >> 20) + " MiB together");
+    }
+
+    // The manifest's entry `e` of output `name`; a "gltf" output is only named (its mesh is
+    // built from its arrays once all are read): `is_mesh` says so.
+    Output read(const std::string& name, const nlohmann::json& e, bool& is_mesh) {
+        if (!untrusted::is_clean_line(name) || name.size() > 200) throw bumplab::Error("the name is not plain text");
+        if (!e.is_object()) throw bumplab::Error("is not an object");
+        Output o;
+        if (!field(e, "file").is_string() || !field(e, "type").is_string())
+            throw bumplab::Error("\"file\" and \"type\" must be strings");
+        const std::string file = e.at("file").get<std::string>();
+        if (!safe_name(file)) throw bumplab::Error("file name '" + untrusted::line(file, 200) + "' is not allowed");
+        if (!files.insert(file).second) throw bumplab::Error(file + " is listed twice");
+        const std::string rel = sub + "/" + file;
+        o.type = e.at("type").get<std::string>();
+        is_mesh = false;
+        if (o.type == "f32") {
+            read_f32(o, e, file, rel);
+        } else if (o.type == "png") {
+            read_png(o, file, rel);
+        } else if (o.type == "gltf") {
+            is_mesh = true;  // built from its arrays; the file is not read
+        } else {
+            throw bumplab::Error("unknown type '" + untrusted::line(o.type, 40) + "'");
+        }
+        return o;
+    }
+
+    // An array of `count` elements of `components` floats, exactly as many bytes as that.
+    void read_f32(Output& o, const nlohmann::json& e, const std::string& file, const std::string& rel) {
+        o.components = int(whole_number(e, "components", 16));
+        if (o.components < 1) throw bumplab::Error("bad component count");
+        o.count = std::size_t(whole_number(e, "count", caps.data_bytes));
+        const std::uint64_t want = std::uint64_t(o.count) * std::uint64_t(o.components) * sizeof(float);
+        data_bytes += want;
+        if (data_bytes > caps.data_bytes)
+            throw bumplab::Error("the case's arrays hold more than " + std::to_string(caps.data_bytes >> 20) +
+                                 " MiB together");
+        spend(want);
+        const std::string bytes = untrusted::read(root, rel, std::size_t(want));
+        if (bytes.size() != want)
+            throw bumplab::Error(file + " has " + std::to_string(bytes.size()) + " bytes, the manifest says " +
+                                 std::to_string(want) + " (truncated?)");
+        o.data.resize(o.count * std::size_t(o.components));
+        if (want) std::memcpy(o.data.data(), bytes.data(), bytes.size());
+    }
+
+    // A PNG, its size read from its header before it is decoded (as RGB).
+    void read_png(Output& o, const std::string& file, const std::string& rel) {
+        const std::string bytes = untrusted::read(root, rel, std::size_t(caps.png_bytes));
+        int w = 0, h = 0, c = 0;
+        const auto* b = reinterpret_cast<const unsigned char*>(bytes.data());
+        if (!stbi_info_from_memory(b, int(bytes.size()), &w, &h, &c)) throw bumplab::Error(file + " is not a PNG");
+        if (w > caps.image_side || h > caps.image_side)
+            throw bumplab::Error(file + " is larger than " + std::to_string(caps.image_side) + " pixels a side");
+        pixels += std::uint64_t(w) * std::uint64_t(h);
+        if (pixels > caps.pixels)
+            throw bumplab::Error("the case's images hold more than " + std::to_string(caps.pixels >> 20) +
+                                 " Mpixels together");
+        spend(std::uint64_t(w) * std::uint64_t(h) * 3);
+        o.image = bumplab::decode_png(b, bytes.size(), file, 3);
+        o.path = (root / rel).string();
+        o.count = std::size_t(w) * std::size_t(h);
+        o.components = 3;
+    }
+};
+
 }  // namespace
 
 ProbeOutputs read_outputs(const std::string& dir, const untrusted::Caps& caps) {
     ProbeOutputs out;
     const fs::path root = fs::path(dir).parent_path();
     const std::string sub = fs::path(dir).filename().string();
-    std::optional<std::string> text;
-    try {
-        text = untrusted::read_if_present(root, sub + "/manifest.json", caps.manifest_bytes);
-    } catch (const untrusted::Refused& e) {
-        out.error = e.what();
-        return out;
-    }
-    if (!text) {
-        out.error = "the probe wrote no manifest.json (did the code exit early?)";
-        return out;
-    }
-    // The parser keeps a stack of that depth: a megabyte of '[' is refused before it is parsed.
-    if (bumplab::json_nesting(*text, 16) > 16) {
-        out.error = "manifest.json nests its values more than 16 deep";
-        return out;
-    }
-    const nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
-    if (j.is_discarded()) {
-        out.error = "manifest.json is not valid JSON";
-        return out;
-    }
-    if (!j.is_object() || !j.contains("outputs") || !j["outputs"].is_object()) {
-        out.error = "manifest.json has no \"outputs\" object";
-        return out;
-    }
-    if (j["outputs"].size() > caps.outputs) {
-        out.error = "manifest.json lists " + std::to_string(j["outputs"].size()) + " outputs, more than the " +
-                    std::to_string(caps.outputs) + " the grader reads";
-        return out;
-    }
-    if (j.contains("renderer") && j["renderer"].is_object()) {
-        const nlohmann::json& r = j["renderer"];
+    const std::optional<nlohmann::json> j = read_manifest(root, sub, caps, out);
+    if (!j) return out;
+    if (j->contains("renderer") && (*j)["renderer"].is_object()) {
+        const nlohmann::json& r = (*j)["renderer"];
         out.renderer = renderer_field(r, "backend") + ", " + renderer_field(r, "renderer") + ", GL " +
                        renderer_field(r, "version");
     }
-    std::set<std::string> files;  // each file once: one small PNG listed a thousand times is one image
-    std::uint64_t data_bytes = 0, pixels = 0;
-    // The grading's cap: what this case reads is added before it is read.
-    auto spend = [&](std::uint64_t bytes) {
-        if (!caps.spent) return;
-        if (caps.spent->fetch_add(bytes) + bytes > caps.grading_bytes)
-            throw bumplab::Error("your code's outputs in this grading hold more than " +
-                                 std::to_string(caps.grading_bytes >> 20) + " MiB together");
-    };
+    OutputReader reader{root, sub, caps, {}, 0, 0};
     std::vector<std::string> meshes;
-    for (const auto& [name, e] : j["outputs"].items()) {
+    for (const auto& [name, e] : (*j)["outputs"].items()) {
         try {
-            if (!untrusted::is_clean_line(name) || name.size() > 200) throw bumplab::Error("the name is not plain text");
-            if (!e.is_object()) throw bumplab::Error("is not an object");
-            Output o;
-            if (!field(e, "file").is_string() || !field(e, "type").is_string())
-                throw bumplab::Error("\"file\" and \"type\" must be strings");
-            const std::string file = e.at("file").get<std::string>();
-            if (!safe_name(file)) throw bumplab::Error("file name '" + untrusted::line(file, 200) + "' is not allowed");
-            if (!files.insert(file).second) throw bumplab::Error(file + " is listed twice");
-            const std::string rel = sub + "/" + file;
-            o.type = e.at("type").get<std::string>();
-            if (o.type == "f32") {
-                o.components = int(whole_number(e, "components", 16));
-                if (o.components < 1) throw bumplab::Error("bad component count");
-                o.count = std::size_t(whole_number(e, "count", caps.data_bytes));
-                const std::uint64_t want = std::uint64_t(o.count) * std::uint64_t(o.components) * sizeof(float);
-                data_bytes += want;
-                if (data_bytes > caps.data_bytes)
-                    throw bumplab::Error("the case's arrays hold more than " + std::to_string(caps.data_bytes >> 20) +
-                                         " MiB together");
-                spend(want);
-                const std::string bytes = untrusted::read(root, rel, std::size_t(want));
-                if (bytes.size() != want)
-                    throw bumplab::Error(file + " has " + std::to_string(bytes.size()) + " bytes, the manifest says " +
-                                         std::to_string(want) + " (truncated?)");
-                o.data.resize(o.count * std::size_t(o.components));
-                if (want) std::memcpy(o.data.data(), bytes.data(), bytes.size());
-            } else if (o.type == "png") {
-                const std::string bytes = untrusted::read(root, rel, std::size_t(caps.png_bytes));
-                int w = 0, h = 0, c = 0;
-                const auto* b = reinterpret_cast<const unsigned char*>(bytes.data());
-                if (!stbi_info_from_memory(b, int(bytes.size()), &w, &h, &c)) throw bumplab::Error(file + " is not a PNG");
-                if (w > caps.image_side || h > caps.image_side)
-                    throw bumplab::Error(file + " is larger than " + std::to_string(caps.image_side) + " pixels a side");
-                pixels += std::uint64_t(w) * std::uint64_t(h);
-                if (pixels > caps.pixels)
-                    throw bumplab::Error("the case's images hold more than " + std::to_string(caps.pixels >> 20) +
-                                         " Mpixels together");
-                spend(std::uint64_t(w) * std::uint64_t(h) * 3);
-                o.image = bumplab::decode_png(b, bytes.size(), file, 3);
-                o.path = (root / rel).string();
-                o.count = std::size_t(w) * std::size_t(h);
-                o.components = 3;
-            } else if (o.type == "gltf") {
-                meshes.push_back(name);  // built from its arrays below; the file is not read
-            } else {
-                throw bumplab::Error("unknown type '" + untrusted::line(o.type, 40) + "'");
-            }
+            bool is_mesh = false;
+            Output o = reader.read(name, e, is_mesh);
+            if (is_mesh) meshes.push_back(name);
             out.items.emplace(name, std::move(o));
         } catch (const std::exception& ex) {
             // The decoder's words may quote the file's bytes (a PNG chunk's type): cleaned.

@@ -60,9 +60,9 @@ const Key groups = {
     "an output of the reference's run labelling each item 0, 1, ... (per-group diagnostics)"};
 const Key group_names = {"group_names", T::strings, "[]", "the groups' names, in order"};
 
-std::map<std::string, std::vector<Key>> metric_keys() {
-    std::map<std::string, std::vector<Key>> m;
-    m["vectors"] = {
+// "vectors": directions compared by angle (and length, when unit).
+std::vector<Key> vectors_keys() {
+    return {
         threshold("angle_deg", T::number, "0.5",
                   "largest angle from the reference's direction, in degrees"),
         {"unit", T::boolean, "false", "the vectors must be unit length"},
@@ -77,14 +77,22 @@ std::map<std::string, std::vector<Key>> metric_keys() {
         partial_credit_note,
         distinctive_input,
     };
-    m["scalars"] = {
+}
+
+// "scalars": numbers compared by absolute difference.
+std::vector<Key> scalars_keys() {
+    return {
         threshold("tolerance", T::number, "1e-4", "largest absolute difference of each value"),
         pass_fraction("the fraction of values that must be within tolerance to pass"),
         partial_credit,
         partial_credit_note,
         distinctive_input,
     };
-    m["texels"] = {
+}
+
+// "texels": texture bytes compared channel by channel.
+std::vector<Key> texels_keys() {
+    return {
         threshold("lsb", T::integer, "1",
                   "largest difference of each byte (of red, green and blue)"),
         {"faces", T::boolean, "false",
@@ -94,7 +102,11 @@ std::map<std::string, std::vector<Key>> metric_keys() {
         partial_credit_note,
         distinctive_input,
     };
-    m["image"] = {
+}
+
+// "image": renders compared pixel by pixel, or by neighbourhood and SSIM.
+std::vector<Key> image_keys() {
+    return {
         threshold("pixel_tolerance", T::integer, "8",
                   "a pixel differs when a channel is off by more than this (of 255)"),
         threshold("max_fraction", T::number, "0.005",
@@ -111,7 +123,11 @@ std::map<std::string, std::vector<Key>> metric_keys() {
                {"lit", "none"}),
         distinctive_input,
     };
-    m["tangents"] = {
+}
+
+// "tangents": tangent frames: direction, length, handedness, orthogonality.
+std::vector<Key> tangents_keys() {
+    return {
         threshold("angle_deg", T::number, "0.5",
                   "largest angle from the reference's direction, in degrees"),
         {"unit", T::boolean, "true", "the tangents must be unit length"},
@@ -148,7 +164,11 @@ std::map<std::string, std::vector<Key>> metric_keys() {
         partial_credit_note,
         distinctive_input,
     };
-    m["mesh"] = {
+}
+
+// "mesh": meshes compared part by part: counts, positions, normals, texture coordinates, triangles.
+std::vector<Key> mesh_keys() {
+    return {
         required("mesh", T::string,
                  "the mesh's prefix: outputs PREFIX.positions, .normals, .texcoords, .indices"),
         choice("check", T::strings, "all five", "the parts compared",
@@ -165,7 +185,17 @@ std::map<std::string, std::vector<Key>> metric_keys() {
         partial_credit,
         partial_credit_note,
     };
-    return m;
+}
+
+std::map<std::string, std::vector<Key>> metric_keys() {
+    return {
+        {"vectors", vectors_keys()},
+        {"scalars", scalars_keys()},
+        {"texels", texels_keys()},
+        {"image", image_keys()},
+        {"tangents", tangents_keys()},
+        {"mesh", mesh_keys()},
+    };
 }
 
 const std::map<std::string, std::vector<Key>>& all_compare_keys() {

@@ -124,118 +124,148 @@ glm::vec3 random_unit(std::mt19937& rng) {
     return glm::normalize(v);
 }
 
-}  // namespace
+// The cases' random numbers come from one generator seeded by the case's "seed" (1 when it
+// has none), made afresh for each case.
 
-void lab_probe(const probe::Case& c, probe::Writer& out) {
+// L05.T1: hand-made triangles, then random ones of any orientation.
+void triangles_case(const probe::Case& c, probe::Writer& out) {
     const auto& p = c.params;
     std::mt19937 rng(p.value("seed", 1u));
     std::uniform_real_distribution<float> u(-1.0f, 1.0f);
-    if (c.kind == "triangles") {  // L05.T1: hand-made triangles, then random ones of any orientation
-        struct Tri { glm::vec3 p[3]; glm::vec2 uv[3]; };
-        std::vector<Tri> tris = {
-            {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 0}, {1, 0}, {0, 1}}},          // T = x, B = y
-            {{{0, 0, 0}, {2, 0, 0}, {0, 3, 0}}, {{0, 0}, {1, 0}, {0, 1}}},          // not normalized
-            {{{1, 2, 3}, {3, 2, 4}, {1, 5, 3}}, {{0.2f, 0.1f}, {0.6f, 0.3f}, {0.1f, 0.9f}}},  // sheared
-            {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{1, 0}, {0, 0}, {1, 1}}},          // mirrored in s
-            {{{0, 0, 0}, {0, 0, 1}, {0, 1, 0}}, {{0, 0}, {0, 2}, {-3, 0}}},         // s along -y
-        };
-        for (int k = 0; k < p.value("random", 40); ++k) {
-            Tri t;
-            for (int q = 0; q < 3; ++q) t.p[q] = {2 * u(rng), 2 * u(rng), 2 * u(rng)}, t.uv[q] = {u(rng), u(rng)};
-            const glm::vec2 a = t.uv[1] - t.uv[0], b = t.uv[2] - t.uv[0];
-            if (std::abs(a.x * b.y - b.x * a.y) < 0.05f) continue;  // keep the well-conditioned ones
-            tris.push_back(t);
-        }
-        std::vector<glm::vec3> sdir, tdir;
-        for (const Tri& t : tris) {
-            const lab05::TriangleTangents r = lab05::triangle_tangents(t.p[0], t.p[1], t.p[2], t.uv[0], t.uv[1], t.uv[2]);
-            sdir.push_back(r.sdir);
-            tdir.push_back(r.tdir);
-        }
-        out.vec3s("sdir", sdir);
-        out.vec3s("tdir", tdir);
-    } else if (c.kind == "degenerate") {  // L05.T5: which triangles fix no direction
-        const glm::vec3 a(0, 0, 0), b(1, 0, 0), d(0, 1, 0);
-        const float nan = std::nanf("");
-        std::vector<float> valid;
-        auto add = [&](glm::vec3 p0, glm::vec3 p1, glm::vec3 p2, glm::vec2 w0, glm::vec2 w1, glm::vec2 w2) {
-            valid.push_back(lab05::triangle_tangents(p0, p1, p2, w0, w1, w2).valid ? 1.0f : 0.0f);
-        };
-        add(a, b, d, {0, 0}, {1, 0}, {0, 1});                    // good
-        add(a, b, d, {0.5f, 0.5f}, {0.5f, 0.5f}, {0.5f, 0.5f});  // one texel
-        add(a, b, d, {0, 0}, {1, 1}, {2, 2});                    // UV on a line
-        add(a, b, 2.0f * b, {0, 0}, {1, 0}, {0, 1});             // positions on a line
-        add(a, a, a, {0, 0}, {1, 0}, {0, 1});                    // one point
-        add(a, b, d, {0, 0}, {1, 0}, {nan, 1});                  // a NaN texture coordinate
-        add(a, b, d, {0, 0}, {1e-30f, 0}, {0, 1e-30f});          // det underflows to 0
-        // A tdir that overflows while sdir does not: no infinity may reach the sums (lab05.hpp),
-        // in float or in double (whose tdir, 1e39, is infinite as a float too). A determinant
-        // or an area that overflows, or 1 / det that does, is infinite in float only: a double
-        // precision solution (allowed) finds a direction there (tools/coverage/exceptions.json).
-        add(a, b, 1e9f * d, {0, 0}, {1e30f, 0}, {0, 1e-30f});    // det 1, tdir 1e39: infinite
-        add(a, b, d, {0.1f, 0.2f}, {0.4f, 0.1f}, {0.3f, 0.8f});  // good
-        out.floats("valid", valid, 1);
-    } else if (c.kind == "accumulate") {  // L05.T2: the per-vertex sums on a mesh
-        std::vector<float> groups;
-        const bumplab::Mesh m = make_mesh(p, groups);
-        const lab05::Accumulated acc = lab05::accumulate(m);
-        out.mesh("mesh", m);
-        out.vec3s("tan1", acc.tan1);
-        out.vec3s("tan2", acc.tan2);
-    } else if (c.kind == "vertex") {  // L05.T3, T4: one vertex's tangent from (n, t, b)
-        std::vector<glm::vec3> normals;
-        std::vector<glm::vec4> tangents;
-        std::uniform_real_distribution<float> len(0.2f, 5.0f);
-        // "normal_length": [lo, hi]: n handed in with a random length in that range (the
-        // handout: normalize n first); "zero_b_every": k: every k-th b is zero, so the dot of
-        // the handedness rule is 0 and w must be +1 (w = dot(...) < 0 ? -1 : 1).
-        const bool scale_n = p.contains("normal_length");
-        std::uniform_real_distribution<float> n_len(scale_n ? p.at("normal_length").at(0).get<float>() : 1.0f,
-                                                    scale_n ? p.at("normal_length").at(1).get<float>() : 1.0f);
-        const int zero_b_every = p.value("zero_b_every", 0);
-        for (int k = 0; k < p.value("count", 200); ++k) {
-            glm::vec3 n = random_unit(rng);
-            // t well away from n (its perpendicular part at least a fifth of it), any length.
-            glm::vec3 t;
-            do t = random_unit(rng);
-            while (glm::length(glm::cross(t, n)) < 0.2f);
-            t *= len(rng);
-            glm::vec3 b = random_unit(rng) * len(rng);
-            if (scale_n) n *= n_len(rng);
-            if (zero_b_every > 0 && k % zero_b_every == 0) b = glm::vec3(0.0f);
-            normals.push_back(n);
-            tangents.push_back(lab05::vertex_tangent(n, t, b));
-        }
-        out.vec3s("normals", normals);
-        out.vec4s("tangents", tangents);
-    } else if (c.kind == "fallback") {  // L05.T5: t zero or parallel to n
-        std::vector<glm::vec3> normals;
-        std::vector<glm::vec4> tangents;
-        const std::vector<glm::vec3> axes = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {-1, 0, 0}, {0, -1, 0}, {0, 0, -1}};
-        // "normals": the case's own normals (normalized here) in place of the axes and random
-        // ones: normals between the axes, where a fallback axis of (1, 1, 0) or (1, 0, 1)
-        // would be parallel to n.
-        std::vector<glm::vec3> given;
-        for (const auto& v : p.value("normals", nlohmann::json::array()))
-            given.push_back(glm::normalize(glm::vec3(v.at(0).get<float>(), v.at(1).get<float>(), v.at(2).get<float>())));
-        const int count = given.empty() ? 36 : int(given.size()) * 3;
-        for (int k = 0; k < count; ++k) {
-            const glm::vec3 n = !given.empty() ? given[std::size_t(k / 3)] : k < 6 ? axes[k] : random_unit(rng);
-            const glm::vec3 t = k % 3 == 0 ? glm::vec3(0.0f) : n * (k % 3 == 1 ? 2.5f : -0.01f);
-            normals.push_back(n);
-            tangents.push_back(lab05::vertex_tangent(n, t, random_unit(rng)));
-        }
-        out.vec3s("normals", normals);
-        out.vec4s("tangents", tangents);
-    } else if (c.kind == "mesh") {  // whole meshes through the given compute_tangents
-        std::vector<float> groups;
-        bumplab::Mesh m = make_mesh(p, groups);
-        lab05::compute_tangents(m);
-        out.mesh("mesh", m);
-        if (!groups.empty()) out.floats("mesh.groups", groups, 1);
-    } else if (c.kind == "render") {
-        probe::render_case(c, out);
-    } else {
-        throw bumplab::Error("lab 05 probe: unknown case kind '" + c.kind + "'");
+    struct Tri { glm::vec3 p[3]; glm::vec2 uv[3]; };
+    std::vector<Tri> tris = {
+        {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 0}, {1, 0}, {0, 1}}},          // T = x, B = y
+        {{{0, 0, 0}, {2, 0, 0}, {0, 3, 0}}, {{0, 0}, {1, 0}, {0, 1}}},          // not normalized
+        {{{1, 2, 3}, {3, 2, 4}, {1, 5, 3}}, {{0.2f, 0.1f}, {0.6f, 0.3f}, {0.1f, 0.9f}}},  // sheared
+        {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{1, 0}, {0, 0}, {1, 1}}},          // mirrored in s
+        {{{0, 0, 0}, {0, 0, 1}, {0, 1, 0}}, {{0, 0}, {0, 2}, {-3, 0}}},         // s along -y
+    };
+    for (int k = 0; k < p.value("random", 40); ++k) {
+        Tri t;
+        for (int q = 0; q < 3; ++q) t.p[q] = {2 * u(rng), 2 * u(rng), 2 * u(rng)}, t.uv[q] = {u(rng), u(rng)};
+        const glm::vec2 a = t.uv[1] - t.uv[0], b = t.uv[2] - t.uv[0];
+        if (std::abs(a.x * b.y - b.x * a.y) < 0.05f) continue;  // keep the well-conditioned ones
+        tris.push_back(t);
     }
+    std::vector<glm::vec3> sdir, tdir;
+    for (const Tri& t : tris) {
+        const lab05::TriangleTangents r = lab05::triangle_tangents(t.p[0], t.p[1], t.p[2], t.uv[0], t.uv[1], t.uv[2]);
+        sdir.push_back(r.sdir);
+        tdir.push_back(r.tdir);
+    }
+    out.vec3s("sdir", sdir);
+    out.vec3s("tdir", tdir);
+}
+
+// L05.T5: which triangles fix no direction.
+void degenerate_case(probe::Writer& out) {
+    const glm::vec3 a(0, 0, 0), b(1, 0, 0), d(0, 1, 0);
+    const float nan = std::nanf("");
+    std::vector<float> valid;
+    auto add = [&](glm::vec3 p0, glm::vec3 p1, glm::vec3 p2, glm::vec2 w0, glm::vec2 w1, glm::vec2 w2) {
+        valid.push_back(lab05::triangle_tangents(p0, p1, p2, w0, w1, w2).valid ? 1.0f : 0.0f);
+    };
+    add(a, b, d, {0, 0}, {1, 0}, {0, 1});                    // good
+    add(a, b, d, {0.5f, 0.5f}, {0.5f, 0.5f}, {0.5f, 0.5f});  // one texel
+    add(a, b, d, {0, 0}, {1, 1}, {2, 2});                    // UV on a line
+    add(a, b, 2.0f * b, {0, 0}, {1, 0}, {0, 1});             // positions on a line
+    add(a, a, a, {0, 0}, {1, 0}, {0, 1});                    // one point
+    add(a, b, d, {0, 0}, {1, 0}, {nan, 1});                  // a NaN texture coordinate
+    add(a, b, d, {0, 0}, {1e-30f, 0}, {0, 1e-30f});          // det underflows to 0
+    // A tdir that overflows while sdir does not: no infinity may reach the sums (lab05.hpp),
+    // in float or in double (whose tdir, 1e39, is infinite as a float too). A determinant
+    // or an area that overflows, or 1 / det that does, is infinite in float only: a double
+    // precision solution (allowed) finds a direction there (tools/coverage/exceptions.json).
+    add(a, b, 1e9f * d, {0, 0}, {1e30f, 0}, {0, 1e-30f});    // det 1, tdir 1e39: infinite
+    add(a, b, d, {0.1f, 0.2f}, {0.4f, 0.1f}, {0.3f, 0.8f});  // good
+    out.floats("valid", valid, 1);
+}
+
+// L05.T2: the per-vertex sums on a mesh.
+void accumulate_case(const probe::Case& c, probe::Writer& out) {
+    const auto& p = c.params;
+    std::vector<float> groups;
+    const bumplab::Mesh m = make_mesh(p, groups);
+    const lab05::Accumulated acc = lab05::accumulate(m);
+    out.mesh("mesh", m);
+    out.vec3s("tan1", acc.tan1);
+    out.vec3s("tan2", acc.tan2);
+}
+
+// L05.T3, T4: one vertex's tangent from (n, t, b).
+void vertex_case(const probe::Case& c, probe::Writer& out) {
+    const auto& p = c.params;
+    std::mt19937 rng(p.value("seed", 1u));
+    std::vector<glm::vec3> normals;
+    std::vector<glm::vec4> tangents;
+    std::uniform_real_distribution<float> len(0.2f, 5.0f);
+    // "normal_length": [lo, hi]: n handed in with a random length in that range (the
+    // handout: normalize n first); "zero_b_every": k: every k-th b is zero, so the dot of
+    // the handedness rule is 0 and w must be +1 (w = dot(...) < 0 ? -1 : 1).
+    const bool scale_n = p.contains("normal_length");
+    std::uniform_real_distribution<float> n_len(scale_n ? p.at("normal_length").at(0).get<float>() : 1.0f,
+                                                scale_n ? p.at("normal_length").at(1).get<float>() : 1.0f);
+    const int zero_b_every = p.value("zero_b_every", 0);
+    for (int k = 0; k < p.value("count", 200); ++k) {
+        glm::vec3 n = random_unit(rng);
+        // t well away from n (its perpendicular part at least a fifth of it), any length.
+        glm::vec3 t;
+        do t = random_unit(rng);
+        while (glm::length(glm::cross(t, n)) < 0.2f);
+        t *= len(rng);
+        glm::vec3 b = random_unit(rng) * len(rng);
+        if (scale_n) n *= n_len(rng);
+        if (zero_b_every > 0 && k % zero_b_every == 0) b = glm::vec3(0.0f);
+        normals.push_back(n);
+        tangents.push_back(lab05::vertex_tangent(n, t, b));
+    }
+    out.vec3s("normals", normals);
+    out.vec4s("tangents", tangents);
+}
+
+// L05.T5: t zero or parallel to n.
+void fallback_case(const probe::Case& c, probe::Writer& out) {
+    const auto& p = c.params;
+    std::mt19937 rng(p.value("seed", 1u));
+    std::vector<glm::vec3> normals;
+    std::vector<glm::vec4> tangents;
+    const std::vector<glm::vec3> axes = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {-1, 0, 0}, {0, -1, 0}, {0, 0, -1}};
+    // "normals": the case's own normals (normalized here) in place of the axes and random
+    // ones: normals between the axes, where a fallback axis of (1, 1, 0) or (1, 0, 1)
+    // would be parallel to n.
+    std::vector<glm::vec3> given;
+    for (const auto& v : p.value("normals", nlohmann::json::array()))
+        given.push_back(glm::normalize(glm::vec3(v.at(0).get<float>(), v.at(1).get<float>(), v.at(2).get<float>())));
+    const int count = given.empty() ? 36 : int(given.size()) * 3;
+    for (int k = 0; k < count; ++k) {
+        const glm::vec3 n = !given.empty() ? given[std::size_t(k / 3)] : k < 6 ? axes[k] : random_unit(rng);
+        const glm::vec3 t = k % 3 == 0 ? glm::vec3(0.0f) : n * (k % 3 == 1 ? 2.5f : -0.01f);
+        normals.push_back(n);
+        tangents.push_back(lab05::vertex_tangent(n, t, random_unit(rng)));
+    }
+    out.vec3s("normals", normals);
+    out.vec4s("tangents", tangents);
+}
+
+// Whole meshes through the given compute_tangents.
+void mesh_case(const probe::Case& c, probe::Writer& out) {
+    const auto& p = c.params;
+    std::vector<float> groups;
+    bumplab::Mesh m = make_mesh(p, groups);
+    lab05::compute_tangents(m);
+    out.mesh("mesh", m);
+    if (!groups.empty()) out.floats("mesh.groups", groups, 1);
+}
+
+}  // namespace
+
+void lab_probe(const probe::Case& c, probe::Writer& out) {
+    if (c.kind == "triangles") return triangles_case(c, out);
+    if (c.kind == "degenerate") return degenerate_case(out);
+    if (c.kind == "accumulate") return accumulate_case(c, out);
+    if (c.kind == "vertex") return vertex_case(c, out);
+    if (c.kind == "fallback") return fallback_case(c, out);
+    if (c.kind == "mesh") return mesh_case(c, out);
+    if (c.kind == "render") return probe::render_case(c, out);
+    throw bumplab::Error("lab 05 probe: unknown case kind '" + c.kind + "'");
 }
