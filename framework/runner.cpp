@@ -283,40 +283,49 @@ std::string render_command(const std::string& program) {
     return "./bumplab render " + nn + (solution ? " --solution" : "") + " --out FILE.png ";
 }
 
-void run_window(Scene& scene, const SceneDefaults& defaults, SceneContext ctx, int width,
-                int height, double start_time, const RunOptions& opt, const std::string& usage,
-                const std::string& program) {
-    Window window(defaults.title, width, height);
-    scene.init(ctx);
+// A lab's window from its first frame to Esc: the state a frame reads and changes, and one
+// method per part of a frame (keys, clicks, the panel, the picture on screen).
+struct WindowRun {
+    Scene& scene;
+    const SceneDefaults& defaults;
+    SceneContext& ctx;
+    const RunOptions& opt;
+    const std::string& usage;
+    const std::string& program;
+    Window& window;
     Settings& settings = ctx.settings;
-    // The panel after the window (it chains the window's callbacks), destroyed before it.
-    std::unique_ptr<Panel> panel;
-    try {
-        panel = std::make_unique<Panel>(window);
-        panel->set_visible(!opt.no_panel);
-        window.set_panel_area([&panel](double x, double y) { return panel->covers(x, y); });
-    } catch (const Error& e) {
-        std::cerr << program << ": " << e.what() << "\n";
-    }
+    std::unique_ptr<Panel> panel;  // after the window (it chains the window's callbacks), destroyed before it
     PanelModel model;
-    model.title = defaults.title;
-    model.tasks = defaults.tasks;
-    model.renderer = std::string(reinterpret_cast<const char*>(glGetString(GL_RENDERER))) + ", OpenGL " +
-                     reinterpret_cast<const char*>(glGetString(GL_VERSION));
     Picking picking;
-    picking.reference_exe = reference_program(program);
-    picking.refresh(scene, ctx);
     Settings last_good = settings;  // what init last accepted
     OrbitCamera camera = defaults.camera;
-    double time = start_time;
+    double time = 0.0;
     bool paused = false;
     int panel_frames = 0;  // frames drawn with the panel since it was last shown
-    auto last = std::chrono::steady_clock::now();
     std::unique_ptr<Framebuffer> target;
-    std::cout << defaults.title << ": press H for the keys, F1 or Tab for the panel, Esc to quit\n" << std::flush;
-    auto say_toggle = [](const Toggle& t) { std::cout << t.help << ": " << (t.on ? "on" : "off") << "\n" << std::flush; };
-    for (int frames = 0; !window.should_close(); ++frames) {
-        const WindowInput in = window.poll();
+
+    WindowRun(Scene& scene, const SceneDefaults& defaults, SceneContext& ctx, const RunOptions& opt,
+              const std::string& usage, const std::string& program, Window& window)
+        : scene(scene), defaults(defaults), ctx(ctx), opt(opt), usage(usage), program(program), window(window) {}
+
+    static void say_toggle(const Toggle& t) { std::cout << t.help << ": " << (t.on ? "on" : "off") << "\n" << std::flush; }
+
+    void open_panel() {
+        try {
+            panel = std::make_unique<Panel>(window);
+            panel->set_visible(!opt.no_panel);
+            window.set_panel_area([this](double x, double y) { return panel->covers(x, y); });
+        } catch (const Error& e) {
+            std::cerr << program << ": " << e.what() << "\n";
+        }
+        model.title = defaults.title;
+        model.tasks = defaults.tasks;
+        model.renderer = std::string(reinterpret_cast<const char*>(glGetString(GL_RENDERER))) + ", OpenGL " +
+                         reinterpret_cast<const char*>(glGetString(GL_VERSION));
+    }
+
+    // The keys pressed since the last frame; true when a toggle changed.
+    bool keys(const WindowInput& in) {
         bool changed = false;
         for (int key : in.keys_pressed) {
             if (panel && panel->typing()) continue;  // the keys are the text field's
@@ -335,18 +344,10 @@ void run_window(Scene& scene, const SceneDefaults& defaults, SceneContext ctx, i
                     changed = true;
                 }
         }
-        camera.drag(in.drag_dx, in.drag_dy);
-        camera.zoom(in.scroll);
-        const auto now = std::chrono::steady_clock::now();
-        // The first frame is drawn at start_time exactly, as the offscreen render is.
-        if (frames > 0 && !paused && opt.frames == 0)
-            time += std::chrono::duration<double>(now - last).count();
-        last = now;
-        int w = 0, h = 0;
-        window.framebuffer_size(w, h);
-        if (w <= 0 || h <= 0) continue;  // minimised
-        const Frame frame{w, h, time, camera, settings};
-        const glm::mat4 mvp = frame.projection() * frame.view() * scene.mesh_model(frame);
+        return changed;
+    }
+
+    void clicks(const WindowInput& in, const glm::mat4& mvp, int w, int h) {
         for (const glm::vec2& click : in.clicks) {
             if (!picking.mesh) continue;
             const auto pick = pick_vertex(*picking.mesh, mvp, pixel_to_ndc(click, w, h));
@@ -354,43 +355,46 @@ void run_window(Scene& scene, const SceneDefaults& defaults, SceneContext ctx, i
             std::cout << (pick ? "picked vertex " + std::to_string(pick->vertex) : std::string("the click met no triangle"))
                       << "\n" << std::flush;
         }
-        if (panel) {
-            panel->begin_frame();
-            if (picking.vertex) picking.fetch_reference(settings);
-            model.render_command = render_command(program) + view_options(defaults, settings, camera, w, h, time);
-            model.mesh_info = picking.mesh ? std::to_string(picking.mesh->vertex_count()) + " vertices, " +
-                                                 std::to_string(picking.mesh->triangle_count()) + " triangles"
-                                           : "";
-            model.pick_note = picking.note;
-            model.pick = picking.shown(mvp, w, h);
-            const PanelChange c = panel->draw(model, settings);
-            for (std::size_t i : c.toggled) say_toggle(settings.toggles[i]);
-            changed = changed || !c.toggled.empty();
-            if (c.params) {
-                // A parameter changed: the scene builds its meshes and textures again.
-                try {
-                    scene.init(ctx);
-                    model.error.clear();
-                } catch (const Error& e) {
-                    model.error = e.what();
-                    std::cerr << program << ": " << e.what() << "\n";
-                    settings.params = last_good.params;
-                    settings.texts = last_good.texts;
-                    scene.init(ctx);
-                }
-                changed = true;
-                for (const Param& p : settings.params) std::cout << p.name << " " << number_text(p.value) << " ";
-                std::cout << "\n" << std::flush;
+    }
+
+    // The panel's widgets for this frame; true when a toggle or a parameter changed there.
+    bool panel_widgets(const glm::mat4& mvp, int w, int h) {
+        if (!panel) return false;
+        panel->begin_frame();
+        if (picking.vertex) picking.fetch_reference(settings);
+        model.render_command = render_command(program) + view_options(defaults, settings, camera, w, h, time);
+        model.mesh_info = picking.mesh ? std::to_string(picking.mesh->vertex_count()) + " vertices, " +
+                                             std::to_string(picking.mesh->triangle_count()) + " triangles"
+                                       : "";
+        model.pick_note = picking.note;
+        model.pick = picking.shown(mvp, w, h);
+        const PanelChange c = panel->draw(model, settings);
+        for (std::size_t i : c.toggled) say_toggle(settings.toggles[i]);
+        bool changed = !c.toggled.empty();
+        if (c.params) {
+            // A parameter changed: the scene builds its meshes and textures again.
+            try {
+                scene.init(ctx);
+                model.error.clear();
+            } catch (const Error& e) {
+                model.error = e.what();
+                std::cerr << program << ": " << e.what() << "\n";
+                settings.params = last_good.params;
+                settings.texts = last_good.texts;
+                scene.init(ctx);
             }
+            changed = true;
+            for (const Param& p : settings.params) std::cout << p.name << " " << number_text(p.value) << " ";
+            std::cout << "\n" << std::flush;
         }
-        if (changed) {
-            last_good = settings;
-            picking.refresh(scene, ctx);
-        }
-        // The window draws into the same kind of RGBA8 framebuffer as the offscreen path and
-        // copies it to the screen, so both give the same pixels (the window's own BGRA buffer
-        // rounds differently in llvmpipe: up to 2/255 on a few pixels). The panel comes after
-        // the copy, on the screen only.
+        return changed;
+    }
+
+    // The window draws into the same kind of RGBA8 framebuffer as the offscreen path and
+    // copies it to the screen, so both give the same pixels (the window's own BGRA buffer
+    // rounds differently in llvmpipe: up to 2/255 on a few pixels). The panel comes after
+    // the copy, on the screen only.
+    void show(const Frame& frame, int w, int h, bool last_frame) {
         if (!target || target->width() != w || target->height() != h) target = std::make_unique<Framebuffer>(w, h);
         target->bind();
         draw_frame(scene, defaults, frame);
@@ -403,28 +407,71 @@ void run_window(Scene& scene, const SceneDefaults& defaults, SceneContext ctx, i
             // then on it takes clicks where it is drawn.
             if (++panel_frames == 2) std::cout << "panel shown (F1 or Tab hides it)\n" << std::flush;
         }
-        // The frame drawn as the window closes (Esc, or --frames N) is the last one.
-        const bool last_frame = (opt.frames > 0 && frames + 1 >= opt.frames) || window.should_close();
-        if (last_frame && !opt.screenshot.empty()) {
-            // What the window shows: its back buffer, after the copy and the panel.
-            glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
-            glReadBuffer(GL_BACK);
-            glFinish();
-            write_png(opt.screenshot, read_pixels(w, h));
-            if (panel && panel->visible()) {
-                std::ofstream txt(opt.screenshot + ".txt");
-                txt << panel->describe();
-                if (!txt) throw Error("cannot write " + opt.screenshot + ".txt");
-            }
-            std::cout << opt.screenshot << "\n";
-        }
-        window.swap();
-        if (last_frame) window.close();
+        if (last_frame && !opt.screenshot.empty()) screenshot(w, h);
     }
+
+    // What the window shows: its back buffer, after the copy and the panel.
+    void screenshot(int w, int h) {
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+        glReadBuffer(GL_BACK);
+        glFinish();
+        write_png(opt.screenshot, read_pixels(w, h));
+        if (panel && panel->visible()) {
+            std::ofstream txt(opt.screenshot + ".txt");
+            txt << panel->describe();
+            if (!txt) throw Error("cannot write " + opt.screenshot + ".txt");
+        }
+        std::cout << opt.screenshot << "\n";
+    }
+
+    void run() {
+        auto last = std::chrono::steady_clock::now();
+        for (int frames = 0; !window.should_close(); ++frames) {
+            const WindowInput in = window.poll();
+            bool changed = keys(in);
+            camera.drag(in.drag_dx, in.drag_dy);
+            camera.zoom(in.scroll);
+            const auto now = std::chrono::steady_clock::now();
+            // The first frame is drawn at start_time exactly, as the offscreen render is.
+            if (frames > 0 && !paused && opt.frames == 0)
+                time += std::chrono::duration<double>(now - last).count();
+            last = now;
+            int w = 0, h = 0;
+            window.framebuffer_size(w, h);
+            if (w <= 0 || h <= 0) continue;  // minimised
+            const Frame frame{w, h, time, camera, settings};
+            const glm::mat4 mvp = frame.projection() * frame.view() * scene.mesh_model(frame);
+            clicks(in, mvp, w, h);
+            changed = panel_widgets(mvp, w, h) || changed;
+            if (changed) {
+                last_good = settings;
+                picking.refresh(scene, ctx);
+            }
+            // The frame drawn as the window closes (Esc, or --frames N) is the last one.
+            const bool last_frame = (opt.frames > 0 && frames + 1 >= opt.frames) || window.should_close();
+            show(frame, w, h, last_frame);
+            window.swap();
+            if (last_frame) window.close();
+        }
+    }
+};
+
+void run_window(Scene& scene, const SceneDefaults& defaults, SceneContext ctx, int width,
+                int height, double start_time, const RunOptions& opt, const std::string& usage,
+                const std::string& program) {
+    Window window(defaults.title, width, height);
+    scene.init(ctx);
+    WindowRun run(scene, defaults, ctx, opt, usage, program, window);
+    run.time = start_time;
+    run.open_panel();
+    run.picking.reference_exe = reference_program(program);
+    run.picking.refresh(scene, ctx);
+    std::cout << defaults.title << ": press H for the keys, F1 or Tab for the panel, Esc to quit\n" << std::flush;
+    run.run();
     int w = 0, h = 0;
     window.framebuffer_size(w, h);
     std::cout << "the last view, offscreen: --out FILE.png "
-              << view_options(defaults, settings, camera, w, h, time) << "\n" << std::flush;
+              << view_options(defaults, run.settings, run.camera, w, h, run.time) << "\n" << std::flush;
 }
 
 }  // namespace
