@@ -54,30 +54,25 @@ Python 3 standard library only.
 """
 import argparse
 import concurrent.futures
-import csv
-import errno
 import fcntl
 import hashlib
 import html
-import io
 import json
 import os
 import shutil
 import signal
-import struct
 import subprocess
 import sys
-import tempfile
 import threading
 import time
-import urllib.parse
 
 sys.dont_write_bytecode = True  # no __pycache__ beside the sources
-import overview  # noqa: E402  the class overview in index.html and overview.csv (grader/overview.py)
+from batch_files import (batch_tmp_root, close_to_students, read_json,  # noqa: E402
+                         remove_dead_tmp_root, remove_tree, write_atomic)
+from batch_summary import collect, finished, fmt_score, write_summary  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ARCHIVES = (".tar.gz", ".tgz", ".zip", ".tar")
-CSV_COLUMNS = ["student", "kind", "test", "lab", "score", "max_score", "status", "visibility"]
 
 
 class UsageError(Exception):
@@ -173,39 +168,6 @@ def submission_hash(path):
 
 # --- files -----------------------------------------------------------------------------------
 
-def write_atomic(path, text, tmp_dir):
-    """Writes text to a file in tmp_dir (same filesystem) and renames it over path."""
-    os.makedirs(tmp_dir, exist_ok=True)
-    tmp = os.path.join(tmp_dir, os.path.basename(path) + f".tmp-{os.getpid()}-{threading.get_ident()}")
-    with open(tmp, "w", encoding="utf-8", newline="") as f:
-        f.write(text)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
-
-
-def remove_tree(path):
-    """rmtree that survives a file vanishing or appearing meanwhile (a probe orphaned by a
-    killed grader may still be writing for a moment)."""
-    for attempt in range(20):
-        try:
-            shutil.rmtree(path)
-            return
-        except FileNotFoundError:
-            return
-        except OSError:
-            time.sleep(0.1 * (attempt + 1))
-    shutil.rmtree(path, ignore_errors=True)
-
-
-def read_json(path):
-    try:
-        with open(path, encoding="utf-8") as f:
-            return json.load(f)
-    except (OSError, ValueError):
-        return None
-
-
 class Lock:
     """DIR/.batch.lock, held with flock for the run: the kernel drops it when the process
     dies, however it dies, so a killed run never blocks the next one."""
@@ -218,178 +180,6 @@ class Lock:
         except BlockingIOError:
             raise UsageError(f"{out}: another grade-batch or merge-shards is writing this folder now; "
                              "wait for it to end, or give another --out")
-
-
-# --- closing the class to student code ------------------------------------------------------
-
-STUDENT_GROUP = 999999  # grader/view.hpp, kStudentGroup: every student process of the fallback
-ACL_USER_OBJ, ACL_USER, ACL_GROUP_OBJ, ACL_GROUP, ACL_MASK, ACL_OTHER = 0x01, 0x02, 0x04, 0x08, 0x10, 0x20
-NO_ID = 0xFFFFFFFF
-
-
-def close_to_students(path):
-    """Refuses the student group everything in the folder `path` with an ACL entry, as
-    grader::protect_trees does (grader/view.cpp, grader/process.cpp set_student_group_acl):
-    POSIX ACLs check a matching group entry and do not fall through to "other", so every other
-    user keeps what it had. Where the file system has no ACLs, the folder's "other" bits go.
-    Returns what was done, for the messages."""
-    st = os.stat(path)
-    try:
-        raw = os.getxattr(path, "system.posix_acl_access")
-        entries = [struct.unpack_from("<HHI", raw, 4 + 8 * i) for i in range((len(raw) - 4) // 8)]
-    except OSError as e:
-        if e.errno in (errno.ENOTSUP, errno.EOPNOTSUPP):
-            os.chmod(path, st.st_mode & 0o7770)
-            return "closed to all other users (no ACLs there)"
-        # No ACL yet: the one the mode stands for.
-        entries = [(ACL_USER_OBJ, (st.st_mode >> 6) & 7, NO_ID), (ACL_GROUP_OBJ, (st.st_mode >> 3) & 7, NO_ID),
-                   (ACL_OTHER, st.st_mode & 7, NO_ID)]
-    if (ACL_GROUP, 0, STUDENT_GROUP) in entries:
-        return "closed to student code"
-    entries = [e for e in entries if not (e[0] == ACL_GROUP and e[2] == STUDENT_GROUP)]
-    entries.append((ACL_GROUP, 0, STUDENT_GROUP))
-    if not any(e[0] == ACL_MASK for e in entries):
-        mask = 0
-        for tag, perm, _ in entries:
-            if tag in (ACL_USER, ACL_GROUP_OBJ, ACL_GROUP):
-                mask |= perm
-        entries.append((ACL_MASK, mask, NO_ID))
-    entries.sort(key=lambda e: (e[0], e[2]))
-    data = struct.pack("<I", 2) + b"".join(struct.pack("<HHI", *e) for e in entries)
-    try:
-        os.setxattr(path, "system.posix_acl_access", data)
-    except OSError as e:
-        if e.errno not in (errno.ENOTSUP, errno.EOPNOTSUPP):
-            raise
-        os.chmod(path, st.st_mode & 0o7770)
-        return "closed to all other users (no ACLs there)"
-    return "closed to student code"
-
-
-def inside(path, tree):
-    path, tree = os.path.realpath(path), os.path.realpath(tree)
-    return path == tree or path.startswith(tree.rstrip("/") + "/")
-
-
-def batch_tmp_root(out, protected):
-    """The batch's own temporary folder, in the system's temporary folder unless that lies in
-    a protected tree (then /tmp): passable by the fallback's student uids (mode 0711), whose
-    scratch folders are below it. Its path is kept in DIR/.work/tmp-root, so that the next run
-    removes it if this one dies."""
-    base = tempfile.gettempdir()
-    if any(inside(base, t) for t in protected):
-        base = "/tmp"
-    root = tempfile.mkdtemp(prefix="bumplab-batch-", dir=base)
-    os.chmod(root, 0o711)
-    write_atomic(os.path.join(out, ".work", "tmp-root"), root + "\n", os.path.join(out, ".work"))
-    return root
-
-
-def remove_dead_tmp_root(out):
-    """The temporary folder of a run that died, named in DIR/.work/tmp-root."""
-    try:
-        with open(os.path.join(out, ".work", "tmp-root"), encoding="utf-8") as f:
-            root = f.read().strip()
-    except OSError:
-        return
-    if os.path.basename(root).startswith("bumplab-batch-") and os.path.isdir(root) and not os.path.islink(root):
-        remove_tree(root)
-
-
-# --- the finished students -------------------------------------------------------------------
-
-def finished(student_dir):
-    """done.json of a finished student folder, or None."""
-    done = read_json(os.path.join(student_dir, "done.json"))
-    if not isinstance(done, dict) or "sha256" not in done:
-        return None
-    if read_json(os.path.join(student_dir, "results.json")) is None:
-        return None
-    return done
-
-
-def fmt_score(x):
-    """A score as the CSV writes it: an integer without a decimal point, otherwise at most 4
-    decimals with no trailing zeros (so equal results always give equal bytes)."""
-    x = round(float(x), 4)
-    if x == int(x):
-        return str(int(x))
-    return f"{x:.4f}".rstrip("0").rstrip(".")
-
-
-def student_rows(sid, student_dir, done):
-    """(summary.csv's rows, the tests as the overview reads them) of a finished student."""
-    results = read_json(os.path.join(student_dir, "results.json")) or {}
-    rows, total, total_max = [], 0.0, 0.0
-    for t in results.get("tests", []):
-        score, max_score = float(t.get("score", 0) or 0), float(t.get("max_score", 0) or 0)
-        total += score
-        total_max += max_score
-        tags = t.get("tags") or [""]
-        rows.append([overview.csv_text(sid), "test", t.get("name", ""), tags[0], fmt_score(score),
-                     fmt_score(max_score), t.get("status", ""), t.get("visibility", "")])
-    rows.append([overview.csv_text(sid), "total", "", "", fmt_score(total), fmt_score(total_max),
-                 done.get("status", ""), ""])
-    return rows, overview.student_tests(results)
-
-
-def collect(out, ids):
-    """student id -> (done, summary rows, tests) for the finished folders of these ids."""
-    got = {}
-    for sid in ids:
-        d = os.path.join(out, "students", sid)
-        done = finished(d)
-        if done is not None:
-            got[sid] = (done, *student_rows(sid, d, done))
-    return got
-
-
-def summary_csv(students):
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(CSV_COLUMNS)
-    for sid in sorted(students):
-        w.writerows(students[sid][1])
-    return buf.getvalue()
-
-
-def index_html(students, title):
-    """The class's page: the overview first (grader/overview.py: scores, failure rates and
-    diagnoses, drawn), then every student's total, linking their report."""
-    e = html.escape
-    ok = sum(1 for d, _, _ in students.values() if d.get("status") == "graded")
-    view = overview.Overview({sid: (d, tests) for sid, (d, _, tests) in students.items()})
-    lines = ["<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',
-             f"<title>{e(title)}</title>",
-             "<style>body{font-family:sans-serif;margin:2em}table{border-collapse:collapse}"
-             "td,th{border:1px solid #ccc;padding:.3em .6em;text-align:left}td.n{text-align:right}"
-             "tr.bad td{background:#fdd}" + overview.STYLE + "</style></head><body>",
-             f"<h1>{e(title)}</h1>",
-             f"<p>{len(students)} students: {ok} graded, {len(students) - ok} whose grading failed or was "
-             "incomplete. The per-test rows are in <a href=\"summary.csv\">summary.csv</a>; the students' table "
-             "is <a href=\"#students\">below the overview</a>.</p>",
-             view.html(),
-             '<h2 id="students">Students</h2>',
-             "<table><tr><th>student</th><th>score</th><th>max</th><th>status</th><th>tests failed</th></tr>"]
-    for sid in sorted(students):
-        done, rows, _ = students[sid]
-        total = rows[-1]
-        failed = sum(1 for r in rows[:-1] if r[6] != "passed")
-        cls = "" if done.get("status") == "graded" else ' class="bad"'
-        lines.append(f'<tr{cls}><td><a href="{e(overview.report_link(sid))}">{e(sid)}</a></td>'
-                     f'<td class="n">{total[4]}</td><td class="n">{total[5]}</td><td>{e(total[6])}</td>'
-                     f'<td class="n">{failed}</td></tr>')
-    lines.append("</table>")
-    lines.append("</body></html>")
-    return "\n".join(lines) + "\n", view.csv()
-
-
-def write_summary(out, students, title):
-    work = os.path.join(out, ".work")
-    page, figures = index_html(students, title)
-    write_atomic(os.path.join(out, "summary.csv"), summary_csv(students), work)
-    write_atomic(os.path.join(out, "overview.csv"), figures, work)
-    write_atomic(os.path.join(out, "index.html"), page, work)
 
 
 def install(out, sid, ready):
