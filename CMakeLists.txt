@@ -166,6 +166,10 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/tools/house_check.py)
   add_test(NAME "house: includes run down the parts only"
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tools/house_check.py --build ${CMAKE_BINARY_DIR}
             --source ${CMAKE_SOURCE_DIR} --only arrows)
+  add_test(NAME "house: the checker catches a long function, a long file and an upward include"
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tools/house_check_test.py)
+  set_tests_properties("house: the checker catches a long function, a long file and an upward include"
+    PROPERTIES SKIP_REGULAR_EXPRESSION "bumplab-skip:")
 endif()
 if(EXISTS ${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)  # ./bumplab bench (not tests)
