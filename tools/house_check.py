@@ -12,8 +12,9 @@ sizes:  no function in framework/, scenes/, tangents/ or grader/ is over 100 lin
         lambdas and local classes inside it counted with it. A file of these parts that this
         build does not compile (another platform's backend) is parsed with the flags of a
         source beside it.
-arrows: the #include lines between the parts run one way (PARTS below, as
-        docs/architecture.md draws them): a part includes only itself and the parts below it.
+arrows: the #include lines between the parts run one way (PARTS below): a part includes
+        only itself and the parts listed for it; docs/architecture.md's arrows block (after
+        "<!-- house-arrows:") must be the same table, so the page cannot drift from the check.
 
 Without libclang the sizes check prints "bumplab-skip:" and the test counts as skipped; a
 missing compile_commands.json, a source it names that is not there, or a part's folder that is
@@ -52,7 +53,7 @@ ALLOWED_FOR_NOW = {
 }
 
 # The parts, bottom to top, and what each may include besides itself (docs/architecture.md,
-# "Parts and arrows"). A folder that is a part's is matched before its parent's.
+# "Arrows", whose block must say the same). A folder that is a part's is matched before its parent's.
 PARTS = {
     "framework": set(),
     "tangents": {"framework"},                # the fast generator: meshes in, tangents out
@@ -61,8 +62,8 @@ PARTS = {
     "solutions": {"framework", "scenes"},
     "grader/isolation": {"framework"},
     "grader": {"framework", "scenes", "grader/isolation"},
-    "bench": {"framework", "tangents", "scenes", "grader", "grader/isolation"},
-    "fuzz": {"framework", "tangents", "scenes", "grader", "grader/isolation"},
+    "bench": {"framework", "tangents", "scenes"},
+    "fuzz": {"framework", "scenes", "grader", "grader/isolation"},  # the readers' fuzzers
     "tools": {"framework", "tangents", "scenes"},
 }
 # Includes that run up the parts on purpose: (includer pattern, included part) -> reason.
@@ -479,6 +480,43 @@ def check_arrows(root, build):
     return problems
 
 
+ARROWS_DOC = "docs/architecture.md"
+ARROWS_MARK = "<!-- house-arrows:"
+
+
+def documented_arrows(root):
+    """The parts table of docs/architecture.md's block after ARROWS_MARK: part -> parts."""
+    path = os.path.join(root, ARROWS_DOC)
+    if not os.path.isfile(path):
+        raise SystemExit(f"house: {ARROWS_DOC} is not there: the arrows it documents cannot be compared")
+    with open(path, encoding="utf-8") as f:
+        text = f.read()
+    at = text.find(ARROWS_MARK)
+    start = text.find("```\n", at)
+    end = text.find("```", start + 4)
+    if at < 0 or start < 0 or end < 0:
+        raise SystemExit(f"house: {ARROWS_DOC} has no block after '{ARROWS_MARK}'")
+    table = {}
+    for line in text[start + 4:end].splitlines():
+        if "->" not in line:
+            continue
+        part, _, below = line.partition("->")
+        below = below.strip()
+        table[part.strip()] = set() if below.startswith("(") else {b.strip() for b in below.split(",")}
+    return table
+
+
+def check_documented_arrows(root):
+    """Prints how docs/architecture.md's table differs from PARTS; returns how many parts differ."""
+    table, problems = documented_arrows(root), 0
+    for part in sorted(set(table) | set(PARTS)):
+        if table.get(part) != PARTS.get(part):
+            print(f"  {ARROWS_DOC} says {part} -> {sorted(table.get(part, []))}, "
+                  f"the checker's PARTS {sorted(PARTS.get(part, []))}")
+            problems += 1
+    return problems
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--build", required=True, help="the build folder (its compile_commands.json)")
@@ -488,7 +526,7 @@ def main():
     a = ap.parse_args()
     problems, skipped = 0, False
     if a.only in (None, "arrows"):
-        problems += check_arrows(a.source, a.build)
+        problems += check_arrows(a.source, a.build) + check_documented_arrows(a.source)
     if a.only in (None, "sizes"):
         n = check_sizes(a.source, a.build, a.list)
         skipped = n is None

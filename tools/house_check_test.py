@@ -2,7 +2,8 @@
 """tools/house_check.py's own test, on a small tree made here: a function of 101 lines and a
 file of 601 are caught, a function of exactly 100 lines and a file of 600 are not, an include
 that runs up the parts is caught and one that runs down is not, a test file is left out, and
-a missing compile_commands.json fails rather than passes.
+a missing compile_commands.json fails rather than passes; docs/architecture.md's arrows must be
+the checker's.
 
   python3 tools/house_check_test.py
 """
@@ -55,6 +56,11 @@ def main():
         for rel, text in files.items():
             with open(os.path.join(root, rel), "w") as f:
                 f.write(text)
+        os.makedirs(os.path.join(root, "docs"))
+        table = "".join(f"{part} -> {', '.join(sorted(below)) or '(nothing of the project)'}\n"
+                        for part, below in house_check.PARTS.items())
+        with open(os.path.join(root, house_check.ARROWS_DOC), "w") as f:
+            f.write(f"# the house\n\n{house_check.ARROWS_MARK} -->\n```\n{table}```\n")
         build = os.path.join(root, "build")
         os.makedirs(build)
 
@@ -90,6 +96,18 @@ def main():
         check(rc == 1 and "UP framework/up.hpp includes scenes/lab.hpp (framework -> scenes)" in out,
               "an include that runs up the parts fails the check, named", out)
         check("UP scenes/lab.hpp" not in out, "an include that runs down passes", out)
+        check("docs/architecture.md says" not in out, "the documented arrows that match PARTS pass", out)
+        os.remove(os.path.join(root, "framework/up.hpp"))
+        rc, out = run(root, build, "--only", "arrows")
+        check(rc == 0, "with the upward include gone, the arrows pass", out)
+        with open(os.path.join(root, house_check.ARROWS_DOC), "a") as f:
+            f.write("\nlater text\n")
+        doc = open(os.path.join(root, house_check.ARROWS_DOC)).read()
+        with open(os.path.join(root, house_check.ARROWS_DOC), "w") as f:
+            f.write(doc.replace("scenes -> framework, tangents", "scenes -> framework"))
+        rc, out = run(root, build, "--only", "arrows")
+        check(rc == 1 and "docs/architecture.md says scenes -> ['framework']" in out,
+              "documented arrows that differ from PARTS fail the check", out)
 
     if failures:
         print(f"{len(failures)} check(s) failed")
