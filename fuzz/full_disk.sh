@@ -156,8 +156,8 @@ cp "$SRC/grader/rubrics/01-normalization-cubemap.json" "$RUBRIC"
 checks=$((checks + 1))
 # The case's keys are read beside them (grading_grade.cpp's case_spec): not compare keys.
 case_keys="$("$GRADER" rubric-keys | awk -F' [|] ' '$1 ~ /^[|] `case`$/ {print $2}' | tr -d '`')"
-code_keys="$( { grep -ohE '(spec|cmp)\.(value|contains|at)\("[a-z_]+"' "$SRC"/grader/metrics.cpp "$SRC"/grader/metrics_geometry.cpp "$SRC"/grader/metrics_util.hpp "$SRC"/grader/grading_score.cpp "$SRC"/grader/grading_grade.cpp
-                grep -ohE 'named_output\(spec, "[a-z_]+"' "$SRC"/grader/metrics_geometry.cpp; } | grep -oE '"[a-z_]+"' | tr -d '"' | grep -vx 'case\|compare' | grep -vxF "$case_keys" | sort -u)"
+code_keys="$( { grep -ohE '(spec|cmp)\.(value|contains|at)\("[a-z_]+"' "$SRC"/grader/metrics.cpp "$SRC"/grader/metrics_geometry.cpp "$SRC"/grader/metrics_tangents.cpp "$SRC"/grader/metrics_util.hpp "$SRC"/grader/grading_score.cpp "$SRC"/grader/grading_grade.cpp
+                grep -ohE 'named_output\(spec, "[a-z_]+"' "$SRC"/grader/metrics_geometry.cpp "$SRC"/grader/metrics_tangents.cpp; } | grep -oE '"[a-z_]+"' | tr -d '"' | grep -vx 'case\|compare' | grep -vxF "$case_keys" | sort -u)"
 schema_keys="$("$GRADER" rubric-keys | awk -F' [|] ' '$1 ~ /^[|] `compare`/ {print $2}' | tr -d '`' | grep -vx 'tolerance_note\|partial_credit_note' | sort -u)"
 if [ "$code_keys" = "$schema_keys" ]; then pass "rubric schema: its compare keys are those the code reads ($(echo $schema_keys | wc -w))"
 else fail "rubric schema: compare keys read by the code but not in grader/rubric_schema.cpp: $(comm -23 <(echo "$code_keys") <(echo "$schema_keys") | tr '\n' ' ')/ listed there but read by no code: $(comm -13 <(echo "$code_keys") <(echo "$schema_keys") | tr '\n' ' ')"; fi

@@ -16,6 +16,31 @@ using namespace metrics_detail;
 
 namespace {
 
+// Per group (e.g. per cube map face) of compare_vectors: which groups fail, and how.
+void vector_groups(const nlohmann::json& spec, const Output& groups, const std::vector<Vec>& s, const std::vector<Vec>& r,
+                   const std::vector<char>& ok, int dir, double cos_tol, Comparison& c) {
+    const std::size_t n = s.size();
+    const auto names = spec.value("group_names", std::vector<std::string>{});
+    std::map<int, std::vector<std::size_t>> members;
+    for (std::size_t i = 0; i < n; ++i) members[int(groups.data[i])].push_back(i);
+    for (const auto& [g, items] : members) {
+        std::size_t good = 0;
+        for (std::size_t i : items) good += ok[i];
+        const std::string gname = g >= 0 && g < int(names.size()) ? names[g] : "group " + std::to_string(g);
+        c.group_results.emplace_back(gname, good >= spec.value("pass_fraction", 1.0) * double(items.size()));
+        if (good >= 0.99 * items.size()) continue;
+        std::string d = gname + ": " + percent(double(good) / items.size()) + " within tolerance";
+        // Where (which group) is a measurement; a cause only where the group's vectors are
+        // the reference's rearranged.
+        bool cause = false;
+        if (dir >= 3) {
+            const auto [t, f] = best_rearrangement(s, r, items, cos_tol);
+            if (f > 0.9) d += "; it matches the reference as " + t.name() + ": that face's table row is wrong", cause = true;
+        }
+        (cause ? c.diagnostics : c.metrics).push_back(d);
+    }
+}
+
 Comparison compare_vectors(const nlohmann::json& spec, const Output& st, const Output& ref, const Output* groups) {
     Comparison c;
     const int comps = ref.components;
@@ -94,27 +119,7 @@ Comparison compare_vectors(const nlohmann::json& spec, const Output& st, const O
                                     t.name() + " on " + percent(f));
     }
     // Per group (e.g. per cube map face): which groups fail, and how.
-    if (groups && groups->count == n && groups->components == 1) {
-        const auto names = spec.value("group_names", std::vector<std::string>{});
-        std::map<int, std::vector<std::size_t>> members;
-        for (std::size_t i = 0; i < n; ++i) members[int(groups->data[i])].push_back(i);
-        for (const auto& [g, items] : members) {
-            std::size_t good = 0;
-            for (std::size_t i : items) good += ok[i];
-            const std::string gname = g >= 0 && g < int(names.size()) ? names[g] : "group " + std::to_string(g);
-            c.group_results.emplace_back(gname, good >= spec.value("pass_fraction", 1.0) * double(items.size()));
-            if (good >= 0.99 * items.size()) continue;
-            std::string d = gname + ": " + percent(double(good) / items.size()) + " within tolerance";
-            // Where (which group) is a measurement; a cause only where the group's vectors are
-            // the reference's rearranged.
-            bool cause = false;
-            if (dir >= 3) {
-                const auto [t, f] = best_rearrangement(s, r, items, cos_tol);
-                if (f > 0.9) d += "; it matches the reference as " + t.name() + ": that face's table row is wrong", cause = true;
-            }
-            (cause ? c.diagnostics : c.metrics).push_back(d);
-        }
-    }
+    if (groups && groups->count == n && groups->components == 1) vector_groups(spec, *groups, s, r, ok, dir, cos_tol, c);
     return c;
 }
 
@@ -210,6 +215,56 @@ std::string mapping_name(int m) {
     return out;
 }
 
+// Channels of the texture that are the reference's inverted (255 - b): a component's sign.
+void inverted_channels(const std::array<std::size_t, 8>& inverted, std::size_t n, Comparison& c) {
+    const char* channel[3] = {"red (x)", "green (y)", "blue (z)"};
+    for (int mask = 1; mask < 8; ++mask) {
+        if (inverted[mask] <= 0.9 * n) continue;
+        std::vector<std::string> names;
+        for (int k = 0; k < 3; ++k)
+            if (mask >> k & 1) names.push_back(channel[k]);
+        if (names.size() == 1)
+            c.diagnostics.push_back("the " + names[0] + " channel is inverted: that component has the wrong sign");
+        else
+            c.diagnostics.push_back("the " + names[0] + " and " + names[1] + (names.size() == 3 ? " and " + names[2] : "") +
+                                    " channels are inverted: those components have the wrong sign" +
+                                    (mask == 3 ? " (a normal map's n = (-dh/dx, -dh/dy, 1))" : ""));
+    }
+}
+
+// Each cube map face (or a square texture) that is the reference's mirrored, turned or
+// another face's.
+void orientation_diagnostics(const nlohmann::json& spec, const bumplab::Image& s, const bumplab::Image& r, int lsb,
+                             Comparison& c) {
+    const bool faces = spec.value("faces", false) && s.height == 6 * s.width;
+    const int size = faces ? s.width : 0;
+    if (faces) {
+        const char* names[6] = {"POSITIVE_X", "NEGATIVE_X", "POSITIVE_Y", "NEGATIVE_Y", "POSITIVE_Z", "NEGATIVE_Z"};
+        for (int f = 0; f < 6; ++f) {
+            if (window_match(s, f * size, r, f * size, size, 0, lsb) >= 0.99) continue;
+            std::string d = std::string("face ") + names[f] + " is wrong";
+            bool explained = false;
+            for (int m = 1; m < 8 && !explained; ++m)
+                if (window_match(s, f * size, r, f * size, size, m, lsb) >= 0.95) {
+                    d = std::string("face ") + names[f] + " oriented wrongly (" + mapping_name(m) + ")";
+                    explained = true;
+                }
+            for (int g = 0; g < 6 && !explained; ++g)
+                if (g != f && window_match(s, f * size, r, g * size, size, 0, lsb) >= 0.95) {
+                    d = std::string("face ") + names[f] + " holds the reference's " + names[g] + ": the faces are out of GL order";
+                    explained = true;
+                }
+            c.diagnostics.push_back(d);
+        }
+    } else if (s.width == s.height) {
+        for (int m = 1; m < 8; ++m)
+            if (window_match(s, 0, r, 0, s.width, m, lsb) >= 0.95) {
+                c.diagnostics.push_back("the texture matches the reference " + mapping_name(m));
+                break;
+            }
+    }
+}
+
 Comparison compare_texels(const nlohmann::json& spec, const Output& st, const Output& ref) {
     Comparison c;
     const bumplab::Image& s = st.image;
@@ -272,46 +327,8 @@ Comparison compare_texels(const nlohmann::json& spec, const Output& st, const Ou
         stub_output(c, "the texture is all black: the stub is still in place (the TODO is not done)");
         return c;
     }
-    const char* channel[3] = {"red (x)", "green (y)", "blue (z)"};
-    for (int mask = 1; mask < 8; ++mask) {
-        if (inverted[mask] <= 0.9 * n) continue;
-        std::vector<std::string> names;
-        for (int k = 0; k < 3; ++k)
-            if (mask >> k & 1) names.push_back(channel[k]);
-        if (names.size() == 1)
-            c.diagnostics.push_back("the " + names[0] + " channel is inverted: that component has the wrong sign");
-        else
-            c.diagnostics.push_back("the " + names[0] + " and " + names[1] + (names.size() == 3 ? " and " + names[2] : "") +
-                                    " channels are inverted: those components have the wrong sign" +
-                                    (mask == 3 ? " (a normal map's n = (-dh/dx, -dh/dy, 1))" : ""));
-    }
-    const bool faces = spec.value("faces", false) && s.height == 6 * s.width;
-    const int size = faces ? s.width : 0;
-    if (faces) {
-        const char* names[6] = {"POSITIVE_X", "NEGATIVE_X", "POSITIVE_Y", "NEGATIVE_Y", "POSITIVE_Z", "NEGATIVE_Z"};
-        for (int f = 0; f < 6; ++f) {
-            if (window_match(s, f * size, r, f * size, size, 0, lsb) >= 0.99) continue;
-            std::string d = std::string("face ") + names[f] + " is wrong";
-            bool explained = false;
-            for (int m = 1; m < 8 && !explained; ++m)
-                if (window_match(s, f * size, r, f * size, size, m, lsb) >= 0.95) {
-                    d = std::string("face ") + names[f] + " oriented wrongly (" + mapping_name(m) + ")";
-                    explained = true;
-                }
-            for (int g = 0; g < 6 && !explained; ++g)
-                if (g != f && window_match(s, f * size, r, g * size, size, 0, lsb) >= 0.95) {
-                    d = std::string("face ") + names[f] + " holds the reference's " + names[g] + ": the faces are out of GL order";
-                    explained = true;
-                }
-            c.diagnostics.push_back(d);
-        }
-    } else if (s.width == s.height) {
-        for (int m = 1; m < 8; ++m)
-            if (window_match(s, 0, r, 0, s.width, m, lsb) >= 0.95) {
-                c.diagnostics.push_back("the texture matches the reference " + mapping_name(m));
-                break;
-            }
-    }
+    inverted_channels(inverted, n, c);
+    orientation_diagnostics(spec, s, r, lsb, c);
     return c;
 }
 

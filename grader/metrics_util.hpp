@@ -1,4 +1,4 @@
-// What the metrics share (grader/metrics.cpp, metrics_geometry.cpp): formatting, finite
+// What the metrics share (grader/metrics.cpp, metrics_tangents.cpp, metrics_geometry.cpp): formatting, finite
 // checks and 3-vectors. Internal to the grader's metrics.
 #pragma once
 #include <algorithm>
@@ -144,9 +144,18 @@ inline const char* const kTransposed =
     "the matrices are the transposes of the reference's: rows and columns swapped (glm::mat3(a, b, c) takes columns)";
 
 
-// grader/metrics_geometry.cpp
+// grader/metrics_geometry.cpp: helpers of both geometry metrics
+// An output of one run named by a spec key, when it has `count` items of `comps` values.
+const Output* named_output(const nlohmann::json& spec, const char* key, const std::map<std::string, Output>* outputs,
+                           std::size_t count, int comps);
+Vec vec_at(const Output& o, std::size_t i);
+Vec cross3(const Vec& a, const Vec& b);
+double dot3(const Vec& a, const Vec& b);
+
+// grader/metrics_tangents.cpp
 Comparison compare_tangents(const nlohmann::json& spec, const Output& st, const Output& ref, const Output* groups,
                             const Context& context);
+// grader/metrics_geometry.cpp
 Comparison compare_mesh(const nlohmann::json& spec, const Context& ctx);
 
 }  // namespace grader::metrics_detail

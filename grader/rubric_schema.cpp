@@ -1,6 +1,6 @@
 // The rubric's keys (grader/rubric_schema.hpp). Each list is what the grader's code reads:
 // the test's keys in grading_config.cpp and grading_grade.cpp, the case's in grading_probes.cpp
-// and group_views, the compare keys in metrics.cpp and metrics_geometry.cpp (each metric's
+// and group_views, the compare keys in metrics.cpp, metrics_tangents.cpp and metrics_geometry.cpp (each metric's
 // spec.value/contains/named_output calls), grading_grade.cpp (partial_credit, groups,
 // failure_hint, hint_baseline, distinctive_input) and calibrate. A key added to the code must be
 // added here, with its default as the code has it; fuzz/full_disk.sh compares the compare keys
