@@ -46,10 +46,6 @@ NOT_SIZED = (
 
 # Files allowed over the limits for now, each with its reason; the check still lists them.
 ALLOWED_FOR_NOW = {
-    "grader/metrics.cpp": "being split on another branch",
-    "grader/metrics_geometry.cpp": "being split on another branch",
-    "grader/metrics*.hpp": "being split on another branch",
-    "grader/attribution.*": "being split on another branch",
 }
 
 # The parts, bottom to top, and what each may include besides itself (docs/architecture.md,
