@@ -154,58 +154,69 @@ std::string tangent_measurement(const TangentSettings& s, const TangentCounts& c
 }
 
 // Not orthogonal to N: Gram-Schmidt missing, unless the normals themselves are not the reference's.
-std::string orthogonality_diagnostic(const TangentSettings& s, const TangentCounts& c) {
+void finding(const nlohmann::json& spec, Comparison& out, const std::string& seen, const std::string& key);
+void orthogonality_finding(const nlohmann::json& spec, const TangentSettings& s, const TangentCounts& c, Comparison& out) {
     const double fn = double(s.n);
     std::size_t normals_differ = 0;
     if (s.s_normals && s.r_normals && !s.ref_normals)
         for (std::size_t i = 0; i < s.n; ++i)
             normals_differ += cos_angle(vec_at(*s.s_normals, i), vec_at(*s.r_normals, i), 3) < std::cos(0.1 * M_PI / 180.0);
     if (normals_differ > 0.1 * fn)
-        return "not orthogonal to your normals on " + percent(c.not_orth / fn) + " of " + s.what +
-               ", and the normals differ from the reference's on " + percent(normals_differ / fn) + ": fix the normals first";
-    return "not orthogonal to N on " + percent(c.not_orth / fn) + " of " + s.what + " (largest |T.N| " + num(c.worst_dot, 3) +
-           "): Gram-Schmidt missing, T = t - n (n . t)";
+        finding(spec, out, "not orthogonal to your normals on " + percent(c.not_orth / fn) + " of " + s.what +
+                               ", and the normals differ from the reference's on " + percent(normals_differ / fn), "normals_differ");
+    else
+        finding(spec, out, "not orthogonal to N on " + percent(c.not_orth / fn) + " of " + s.what + " (largest |T.N| " +
+                               num(c.worst_dot, 3) + ")", "not_orthogonal");
+}
+
+// A finding of the counts: what was seen goes on a measurement line ("found: ..."), its cause
+// alone is the likely mistake (compare.causes gives it in the test's own task's words); a
+// finding with no cause to name is a likely mistake itself.
+void finding(const nlohmann::json& spec, Comparison& out, const std::string& seen, const std::string& key) {
+    const std::string why = key.empty() ? "" : cause(spec, key);
+    if (why.empty()) {
+        out.diagnostics.push_back(seen);
+        return;
+    }
+    out.metrics.push_back("found: " + seen);
+    out.diagnostics.push_back(why);
 }
 
 // The likely mistakes the counts show. False when the stub is still in place (nothing else said).
 bool tangent_diagnostics(const nlohmann::json& spec, const TangentSettings& s, const TangentCounts& c, Comparison& out) {
     const double fn = double(s.n);
     const std::string N = std::to_string(s.n), &what = s.what;
+    // Raw directions (sdir, tdir, their sums) are never normalized, and are no tangents yet.
+    const bool raw = !spec.value("unit", true);
     if (c.nonfinite)
-        // Raw directions (sdir, tdir, their sums) are never normalized: only the triangle can be.
-        out.diagnostics.push_back(std::to_string(c.nonfinite) + " of " + N + " tangents are NaN or infinite: a degenerate "
-                                  "triangle not skipped" + (spec.value("unit", true) ? ", or a normalize() of a zero vector" : ""));
+        finding(spec, out, std::to_string(c.nonfinite) + " of " + N + " tangents are NaN or infinite", raw ? "nonfinite_raw" : "nonfinite");
     if (c.zero > 0.99 * fn) {
         stub_output(out, "all tangents are zero: the stub is still in place (the TODO is not done)");
         return false;
     }
     if (c.zero_wrong > 0)
-        // Raw directions (sdir, tdir, their sums) are no tangents yet: named as what they are.
-        out.diagnostics.push_back(std::to_string(c.zero_wrong) + " of " + N +
-                                  (spec.value("unit", true) ? " tangents are zero vectors" : " directions are zero") +
-                                  " where the reference's are not");
+        finding(spec, out, std::to_string(c.zero_wrong) + " of " + N + (raw ? " directions are zero" : " tangents are zero vectors") +
+                               " where the reference's are not", "zero");
     if (c.negated > 0.1 * fn)
-        out.diagnostics.push_back("tangents are the negation of the reference on " + percent(c.negated / fn) + " of " + what +
-                                  " (" + cause(spec, "negated") + ")");
+        finding(spec, out, "tangents are the negation of the reference on " + percent(c.negated / fn) + " of " + what, "negated");
     if (c.swapped > 0.5 * fn)
-        out.diagnostics.push_back("T and B swapped on " + percent(c.swapped / fn) + " of " + what +
-                                  ": the tangent is the reference's bitangent (sdir and tdir exchanged?)");
-    if (c.not_orth > 0.1 * fn) out.diagnostics.push_back(orthogonality_diagnostic(s, c));
+        finding(spec, out, "T and B swapped on " + percent(c.swapped / fn) + " of " + what, "swapped");
+    if (c.not_orth > 0.1 * fn) orthogonality_finding(spec, s, c, out);
     if (c.not_unit > 0.1 * fn)
-        out.diagnostics.push_back("not unit length on " + percent(c.not_unit / fn) + " of " + what + " (lengths " +
-                                  num(c.min_len, 3) + " to " + num(c.max_len, 3) + "): normalize missing");
+        finding(spec, out, "not unit length on " + percent(c.not_unit / fn) + " of " + what + " (lengths " + num(c.min_len, 3) +
+                               " to " + num(c.max_len, 3) + ")", "not_unit");
     if (c.wrong_length > 0.1 * fn)
-        out.diagnostics.push_back("right directions but other lengths on " + percent(c.wrong_length / fn) + " of " + what +
-                                  " (" + cause(spec, "wrong_length") + ")");
+        finding(spec, out, "right directions but other lengths on " + percent(c.wrong_length / fn) + " of " + what, "wrong_length");
     if (c.w_flipped > 0.05 * fn) {
-        std::string d = "handedness flipped on " + percent(c.w_flipped / fn) + " of " + what;
-        if (c.w_always_plus == c.w_flipped) d += ": w = +1 where the reference has -1 (is w computed at all?)";
-        else if (c.w_always_plus == 0) d += ": w = -1 where the reference has +1 (the sign test reversed?)";
-        out.diagnostics.push_back(d);
+        const std::string seen = "handedness flipped on " + percent(c.w_flipped / fn) + " of " + what;
+        if (c.w_always_plus == c.w_flipped) finding(spec, out, seen, "w_always_plus");
+        else if (c.w_always_plus == 0) finding(spec, out, seen, "w_reversed");
+        else finding(spec, out, seen, "");
     }
-    if (c.w_bad > 0.01 * fn)
-        out.diagnostics.push_back(c.w_zero == c.w_bad ? "w is 0 on " + percent(c.w_bad / fn) + " of " + what + ": it must be +1 or -1 (the handedness)"
-                                                      : "w is not +1 or -1 on " + percent(c.w_bad / fn) + " of " + what);
+    if (c.w_bad > 0.01 * fn) {
+        if (c.w_zero == c.w_bad) finding(spec, out, "w is 0 on " + percent(c.w_bad / fn) + " of " + what, "w_not_pm1");
+        else finding(spec, out, "w is not +1 or -1 on " + percent(c.w_bad / fn) + " of " + what, "w_not_pm1");
+    }
     return true;
 }
 
