@@ -98,7 +98,9 @@ std::string head_tail(const std::string& text, std::size_t keep) {
 
 std::vector<std::string> child_environment(const std::vector<std::string>& extra) {
     std::vector<std::string> env = {"PATH=/usr/bin:/bin", "LANG=C.UTF-8", "HOME=/tmp", "TMPDIR=/tmp"};
-    for (const char* name : {"BUMPLAB_BACKEND", "BUMPLAB_EGL_PLATFORM"})
+    // GALLIUM_DRIVER picks Mesa's rasterizer (llvmpipe, softpipe): the render tolerances'
+    // measurement across rasterizers (docs/platforms.md) runs the self-check with it.
+    for (const char* name : {"BUMPLAB_BACKEND", "BUMPLAB_EGL_PLATFORM", "GALLIUM_DRIVER"})
         if (const char* v = std::getenv(name)) env.push_back(std::string(name) + "=" + v);
     for (const std::string& e : extra) {
         const std::string name = e.substr(0, e.find('=') + 1);

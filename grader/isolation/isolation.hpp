@@ -163,7 +163,7 @@ bool linux_sandbox_built();
 // The whole environment of every child: nothing of the grader's own is inherited, so student
 // code cannot read a token, a key or the instructor's paths (HOME, PWD), and the reference's
 // and the student's runs see the same. PATH=/usr/bin:/bin, LANG=C.UTF-8, HOME=/tmp and
-// TMPDIR=/tmp; then `renderer` (the grader's BUMPLAB_BACKEND and BUMPLAB_EGL_PLATFORM, where
+// TMPDIR=/tmp; then `renderer` (the grader's BUMPLAB_BACKEND, BUMPLAB_EGL_PLATFORM and GALLIUM_DRIVER, where
 // set: a course that picks one gets it in every run); then `extra` ("NAME=value", which
 // replaces a variable of the same name).
 std::vector<std::string> child_environment(const std::vector<std::string>& extra);
