@@ -26,7 +26,13 @@ set_target_properties(bumplab_probe PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Isolation (isolation/isolation.hpp): how the grader runs a child it does not trust, in one
 # library; the rest of the grader knows only its API. The direct sandbox everywhere, the Linux
 # sandbox where BUMPLAB_LINUX_SANDBOX is on.
+# run_process() is posix_process.cpp's, or windows_process.cpp's (a Job Object) on Windows.
 set(isolation_sources isolation/common.cpp isolation/direct.cpp)
+if(WIN32)
+  list(APPEND isolation_sources isolation/windows_process.cpp)
+else()
+  list(APPEND isolation_sources isolation/posix_process.cpp)
+endif()
 if(BUMPLAB_LINUX_SANDBOX)
   list(APPEND isolation_sources isolation/linux_sandbox.cpp isolation/linux_process.cpp isolation/linux_view.cpp)
 endif()

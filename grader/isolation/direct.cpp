@@ -6,7 +6,10 @@
 // verdicts are the Linux sandbox's: the same limits, the same exit statuses and the same
 // classify(); the probes' system call filter is the probe's own (syscall_filter.hpp), where
 // the probe was built with it.
+#include <csignal>
+#ifndef _WIN32
 #include <sys/wait.h>
+#endif
 
 #include "grader/isolation/process.hpp"
 
@@ -15,6 +18,33 @@ namespace fs = std::filesystem;
 namespace grader::isolation {
 
 namespace {
+
+// The verdict of the ended child, from waitpid's status on POSIX. On Windows from its exit
+// code and the limits run_process() enforced: a process that an exception ended exits with
+// the exception's NTSTATUS (0xC0000005, an access violation, is SIGSEGV's case), which is
+// named by the signal POSIX would have sent. abort() in Windows' C runtime exits with status
+// 3, which is a failed exit there, not a crash.
+void judge(RunResult& result, const Ended& end, const Limits& limits) {
+    const bool timed_out = end.wall_timeout || end.idle_timeout;
+#ifdef _WIN32
+    const unsigned long code = end.exit_code_windows;
+    int signal = 0;
+    if (code == 0xC0000005ul || code == 0xC00000FDul || code == 0xC0000006ul) signal = SIGSEGV;
+    else if (code == 0xC000001Dul || code == 0xC0000096ul) signal = SIGILL;
+    else if (code == 0xC0000094ul || (code >= 0xC000008Dul && code <= 0xC0000093ul)) signal = SIGFPE;
+    else if (code == 0xC0000409ul || code == 0x40000015ul) signal = SIGABRT;  // fast fail, abort's
+    else if (code >= 0xC0000000ul) signal = SIGSEGV;  // any other exception: a crash
+    classify(result, signal ? -1 : int(code & 0xFF), signal, timed_out, limits);
+    if (timed_out) return;
+    if (end.cpu_timeout) result.verdict = Verdict::timed_out_cpu;
+    else if (end.out_of_memory) result.verdict = Verdict::out_of_memory;
+    else if (end.file_too_large) result.verdict = Verdict::output_too_large;
+    if (end.cpu_timeout || end.out_of_memory || end.file_too_large) result.signal = 0, result.exit_code = -1;
+#else
+    const int signal = WIFSIGNALED(end.status) ? WTERMSIG(end.status) : 0;
+    classify(result, signal ? -1 : WEXITSTATUS(end.status), signal, timed_out, limits);
+#endif
+}
 
 class Direct final : public Sandbox {
 public:
@@ -43,6 +73,9 @@ public:
             std::error_code ec;
             fs::create_directories(tmp, ec);
             env.insert(env.begin(), {"TMPDIR=" + tmp.string(), "HOME=" + tmp.string()});
+#ifdef _WIN32
+            env.insert(env.begin(), {"TEMP=" + tmp.string(), "TMP=" + tmp.string()});
+#endif
             for (const auto& [place, host] : child.view->writable_folders()) p.writable.push_back(host);
             p.writable.push_back(tmp.string());
         }
@@ -55,9 +88,7 @@ public:
         if (!end.started) return result;
         result.wall_seconds = end.wall_seconds;
         result.over_disk_quota = end.over_disk_quota;
-        const int signal = WIFSIGNALED(end.status) ? WTERMSIG(end.status) : 0;
-        classify(result, signal ? -1 : WEXITSTATUS(end.status), signal, end.wall_timeout || end.idle_timeout,
-                 child.limits);
+        judge(result, end, child.limits);
         return result;
     }
 

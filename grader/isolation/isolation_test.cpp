@@ -8,6 +8,7 @@
 
 #include "grader/isolation/isolation.hpp"
 
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -16,9 +17,17 @@
 #include <fstream>
 #include <string>
 #include <sys/stat.h>
+#include <thread>
+#ifdef _WIN32
+#include <fcntl.h>
+#include <io.h>
+#include <windows.h>
+#else
 #include <unistd.h>
-
 extern char** environ;
+#endif
+
+#include "framework/platform.hpp"
 
 namespace fs = std::filesystem;
 namespace iso = grader::isolation;
@@ -28,22 +37,46 @@ namespace {
 std::string self;  // this executable, absolute
 
 int child(const std::string& what, int argc, char** argv) {
+#ifdef _WIN32
+    _setmode(_fileno(stdout), _O_BINARY);  // "\n" as on POSIX, not "\r\n"
+    char** const environment = _environ;
+#else
+    char** const environment = ::environ;
+#endif
     if (what == "spin") {
         for (volatile unsigned long i = 0;; ++i) {
         }
     }
     if (what == "sleep") {
-        for (;;) pause();
+        for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));
     }
+#ifdef _WIN32
+    // raise(SIGSEGV) in Windows' C runtime exits with status 3; a crash is an exception.
+    if (what == "segfault") RaiseException(EXCEPTION_ACCESS_VIOLATION, EXCEPTION_NONCONTINUABLE, 0, nullptr);
+#else
     if (what == "segfault") std::raise(SIGSEGV);
+#endif
     if (what == "exit-3") return 3;
+    if (what == "eat") {  // memory until none is left: 4, probe_main's exit status for it
+        for (int i = 0; i < 4096; ++i) {
+            char* p = static_cast<char*>(std::malloc(16 << 20));
+            if (!p) return 4;
+            std::memset(p, 1, 16 << 20);
+        }
+        return 0;
+    }
+    if (what == "big-file" && argc == 4) {  // 4 MiB into argv[3]
+        std::ofstream out(argv[3], std::ios::binary);
+        for (int i = 0; i < 4 && out; ++i) out << std::string(1 << 20, 'x');
+        return out ? 0 : 1;
+    }
     if (what == "flood") {
         const std::string line(1000, 'x');
         for (int i = 0; i < 10000; ++i) std::printf("%05d%s\n", i, line.c_str());
         return 0;
     }
     if (what == "environment") {
-        for (char** e = ::environ; *e; ++e) std::printf("%s\n", *e);
+        for (char** e = environment; *e; ++e) std::printf("%s\n", *e);
         return 0;
     }
     if (what == "read-write" && argc == 5) {  // read argv[3], write argv[4]
@@ -67,10 +100,15 @@ int child(const std::string& what, int argc, char** argv) {
 struct Folder {
     std::string path;
     Folder() {
-        std::string t = (fs::temp_directory_path() / "bumplab-isolation-test-XXXXXX").string();
-        REQUIRE(mkdtemp(t.data()) != nullptr);
+        static int made = 0;
+        const fs::path t = fs::temp_directory_path() /
+                           ("bumplab-isolation-test-" + std::to_string(bumplab::process_id()) + "-" + std::to_string(++made));
+        fs::remove_all(t);
+        REQUIRE(fs::create_directory(t));
+#ifndef _WIN32
         chmod(t.c_str(), 0711);
-        path = t;
+#endif
+        path = t.string();
     }
     ~Folder() {
         std::error_code ec;
@@ -95,10 +133,17 @@ struct Run {
         sandbox->scratch_made(scratch.path);
         view = sandbox->view(fs::path(scratch.path) / "views" / "one");
         // A copy of this executable that a child's uid may run (the build may be closed to it).
-        const fs::path copy = fs::path(scratch.path) / "child";
+#ifdef _WIN32
+        const std::string name = "child.exe";  // CreateProcessW adds no extension
+#else
+        const std::string name = "child";
+#endif
+        const fs::path copy = fs::path(scratch.path) / name;
         fs::copy_file(self, copy);
+#ifndef _WIN32
         chmod(copy.c_str(), 0755);
-        exe = view->file("bin/child", copy);
+#endif
+        exe = view->file("bin/" + name, copy);
         out = view->writable("run", fs::path(scratch.path) / "run");
     }
     iso::RunResult operator()(const std::vector<std::string>& args, const iso::Limits& lim = {}) {
@@ -133,6 +178,21 @@ TEST_CASE("every sandbox: the same verdicts for an exit status, a crash, the CPU
     }
 }
 
+TEST_CASE("every sandbox: the same verdicts for the memory and file-size limits") {
+    for (const std::string& choice : choices()) {
+        CAPTURE(choice);
+        Run run(choice);
+        iso::Limits memory;
+        memory.address_space_bytes = 512LL << 20;
+        const iso::RunResult ate = run({"eat"}, memory);
+        CHECK_MESSAGE(ate.verdict == iso::Verdict::out_of_memory, iso::describe(ate, memory));
+        iso::Limits file;
+        file.file_size_bytes = 1 << 20;
+        const iso::RunResult wrote = run({"big-file", run.out + "/big.bin"}, file);
+        CHECK_MESSAGE(wrote.verdict == iso::Verdict::output_too_large, iso::describe(wrote, file));
+    }
+}
+
 TEST_CASE("every sandbox: output kept head and tail; the disk quota over all the child's folders") {
     for (const std::string& choice : choices()) {
         CAPTURE(choice);
@@ -154,7 +214,8 @@ TEST_CASE("every sandbox: output kept head and tail; the disk quota over all the
 }
 
 TEST_CASE("every sandbox: a view's files at their places, its folder writable; the fixed environment") {
-    setenv("BUMPLAB_TEST_SECRET", "do-not-leak-4711", 1);
+    bumplab::set_environment("BUMPLAB_TEST_SECRET", "do-not-leak-4711");
+    const std::string path_variable = iso::child_environment({}).front();  // PATH=/usr/bin:/bin on POSIX
     for (const std::string& choice : choices()) {
         CAPTURE(choice);
         Run run(choice);
@@ -171,10 +232,11 @@ TEST_CASE("every sandbox: a view's files at their places, its folder writable; t
         REQUIRE(env.verdict == iso::Verdict::ok);
         CAPTURE(env.output);
         CHECK(env.output.find("do-not-leak-4711") == std::string::npos);
-        CHECK(env.output.find("PATH=/usr/bin:/bin\n") != std::string::npos);
+        CHECK(env.output.find(path_variable + "\n") != std::string::npos);
         CHECK(env.output.find("BUMPLAB_TEST=1\n") != std::string::npos);
         // A temporary folder of its own where /tmp is the machine's (every sandbox but the jail).
-        if (run.sandbox->kind() != "bubblewrap") CHECK(env.output.find("TMPDIR=" + run.scratch.path + "/tmp/") != std::string::npos);
+        if (run.sandbox->kind() != "bubblewrap")
+            CHECK(env.output.find("TMPDIR=" + (fs::path(run.scratch.path) / "tmp" / "").string()) != std::string::npos);
     }
 }
 
@@ -188,7 +250,13 @@ TEST_CASE("direct says what it is: no isolation, so a grading of others' code mu
 }
 
 int main(int argc, char** argv) {
+#ifdef _WIN32
+    wchar_t module[MAX_PATH];
+    GetModuleFileNameW(nullptr, module, MAX_PATH);
+    self = fs::path(module).string();
+#else
     self = fs::canonical("/proc/self/exe").string();
+#endif
     if (argc >= 3 && std::strcmp(argv[1], "--child") == 0) return child(argv[2], argc, argv);
     doctest::Context context(argc, argv);
     return context.run();

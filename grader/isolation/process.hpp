@@ -1,6 +1,7 @@
 // Inside the isolation module (grader/isolation/isolation.hpp): starting one process with
 // limits and waiting for it, as both sandboxes do (direct.cpp around it, the Linux sandbox
-// with its jail's command line, its uid and its sweeps). POSIX.
+// with its jail's command line, its uid and its sweeps). POSIX (posix_process.cpp) and
+// Windows (windows_process.cpp: a Job Object, for the direct sandbox alone).
 #pragma once
 #include <functional>
 #include <memory>
@@ -9,6 +10,11 @@
 #include <vector>
 
 #include "grader/isolation/isolation.hpp"
+
+#ifdef _WIN32
+using uid_t = unsigned;  // never switched on Windows (switch_uid is the Linux sandbox's)
+using gid_t = unsigned;
+#endif
 
 namespace grader::isolation {
 
@@ -30,8 +36,12 @@ struct Process {
 struct Ended {
     bool started = false;
     std::string why_not;  // when not started
-    int status = 0;       // waitpid's
+    int status = 0;       // waitpid's (POSIX)
     bool wall_timeout = false, idle_timeout = false, over_disk_quota = false;
+    // Windows: GetExitCodeProcess's, and the limits that the rlimits' signals say on POSIX
+    // (the CPU time, the memory, a file's size), each found and enforced by run_process.
+    unsigned long exit_code_windows = 0;
+    bool cpu_timeout = false, out_of_memory = false, file_too_large = false;
     double wall_seconds = 0;
     std::string output;  // head ... tail
 };
