@@ -145,7 +145,7 @@ if(fuzzers_off STREQUAL "")
   # The grader's trust boundary: untrusted.cpp (every reader of what a child leaves, the
   # batch statuses and logs among them) and outputs.cpp.
   find_package(ZLIB REQUIRED)
-  add_library(san_grader_read STATIC ${SRC}/grader/untrusted.cpp ${SRC}/grader/outputs.cpp)
+  add_library(san_grader_read STATIC ${SRC}/grader/untrusted.cpp ${SRC}/grader/untrusted_posix.cpp ${SRC}/grader/outputs.cpp)
   target_link_libraries(san_grader_read PUBLIC san_core)
   target_compile_options(san_grader_read PRIVATE ${instrument})
   add_executable(fuzz_run_folder fuzz_run_folder.cpp)

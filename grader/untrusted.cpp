@@ -1,45 +1,20 @@
+// What a child left, read as hostile data (grader/untrusted.hpp): the rules, the caps and the
+// messages; the system's calls are untrusted_posix.cpp's or untrusted_windows.cpp's
+// (grader/untrusted_os.hpp).
 #include "grader/untrusted.hpp"
 
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
-#include <dirent.h>
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
+#include <cstdio>
 
 #include <nlohmann/json.hpp>
+
+#include "grader/untrusted_os.hpp"
 
 namespace fs = std::filesystem;
 
 namespace grader::untrusted {
 
 namespace {
-
-// An open descriptor, closed when it goes.
-struct Fd {
-    int fd = -1;
-    explicit Fd(int f = -1) : fd(f) {}
-    Fd(Fd&& o) noexcept : fd(o.fd) { o.fd = -1; }
-    Fd& operator=(Fd&& o) noexcept {
-        std::swap(fd, o.fd);
-        return *this;
-    }
-    Fd(const Fd&) = delete;
-    ~Fd() {
-        if (fd >= 0) ::close(fd);
-    }
-};
-
-Kind kind_of_mode(mode_t m) {
-    if (S_ISREG(m)) return Kind::regular;
-    if (S_ISDIR(m)) return Kind::folder;
-    if (S_ISLNK(m)) return Kind::link;
-    if (S_ISFIFO(m)) return Kind::fifo;
-    if (S_ISSOCK(m)) return Kind::socket;
-    if (S_ISCHR(m) || S_ISBLK(m)) return Kind::device;
-    return Kind::other;
-}
 
 // The components of `rel`: plain names only (no "", ".", ".." and no NUL).
 std::vector<std::string> components(std::string_view rel) {
@@ -58,44 +33,24 @@ std::vector<std::string> components(std::string_view rel) {
 
 std::string shown(std::string_view rel) { return rel.empty() ? std::string("its folder") : line(rel); }
 
-// The root, opened as a folder without following a link in its last component (the grader
-// made every folder above it).
-Fd open_root(const fs::path& root) {
-    Fd fd(::open(root.c_str(), O_PATH | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC));
-    if (fd.fd < 0)
-        throw Refused("its folder cannot be opened (" + std::string(std::strerror(errno)) + ")");
-    return fd;
-}
-
-// What one name in the open folder `dir` is: lstat-like, through an O_PATH descriptor that
-// opens nothing (no FIFO's open, no device's).
-Kind kind_at(int dir, const std::string& name, struct stat* st) {
-    Fd p(::openat(dir, name.c_str(), O_PATH | O_NOFOLLOW | O_CLOEXEC));
-    if (p.fd < 0) return Kind::missing;
-    if (::fstat(p.fd, st) != 0) return Kind::missing;
-    return kind_of_mode(st->st_mode);
-}
-
 // Walks the folders of `parts` but the last from `root`, each checked to be a folder (not a
-// link) before it is entered. Returns the last folder's descriptor; `found` says what stood in
-// the way when the walk could not go on.
-Fd walk(const fs::path& root, const std::vector<std::string>& parts, std::size_t upto, Kind* blocked,
-        std::string* where) {
-    Fd dir = open_root(root);
+// link) before it is entered. Returns the last folder; `blocked` and `where` say what stood
+// in the way when the walk could not go on.
+os::Node walk(const fs::path& root, const std::vector<std::string>& parts, std::size_t upto, Kind* blocked,
+              std::string* where) {
+    os::Node dir = os::open_root(root);
     std::string path;
     for (std::size_t i = 0; i < upto; ++i) {
         path += (path.empty() ? "" : "/") + parts[i];
-        struct stat st {};
-        const Kind k = kind_at(dir.fd, parts[i], &st);
+        const Kind k = os::stat_at(dir, parts[i]).kind;
         if (k != Kind::folder) {
             *blocked = k, *where = path;
-            return Fd();
+            return os::Node();
         }
-        // O_PATH: passing through a folder needs only the right to search it, as for any path.
-        Fd next(::openat(dir.fd, parts[i].c_str(), O_PATH | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC));
-        if (next.fd < 0) {
+        os::Node next = os::enter(std::move(dir), parts[i]);
+        if (!next.ok()) {
             *blocked = Kind::other, *where = path;
-            return Fd();
+            return os::Node();
         }
         dir = std::move(next);
     }
@@ -107,44 +62,31 @@ std::string refusal(Kind k, const std::string& where) {
            (k == Kind::folder ? "file" : "regular file or folder");
 }
 
-// Opens the regular file `rel` for reading: its descriptor and size, or nothing when it is
+// Opens the regular file `rel` for reading: the open file and its size, or nothing when it is
 // missing. Refused when anything on the way is not what it should be.
-std::optional<std::pair<Fd, std::uint64_t>> open_regular(const fs::path& root, std::string_view rel) {
+std::optional<std::pair<os::Node, std::uint64_t>> open_regular(const fs::path& root, std::string_view rel) {
     const std::vector<std::string> parts = components(rel);
     if (parts.empty()) throw Refused("no file named");
     Kind blocked = Kind::missing;
     std::string where;
-    Fd dir = walk(root, parts, parts.size() - 1, &blocked, &where);
-    if (dir.fd < 0) {
+    os::Node dir = walk(root, parts, parts.size() - 1, &blocked, &where);
+    if (!dir.ok()) {
         if (blocked == Kind::missing) return std::nullopt;
         throw Refused("your code left " + std::string(kind_name(blocked)) + " at " + line(where) +
                       ", where the grader expects a folder");
     }
-    struct stat st {};
-    const Kind k = kind_at(dir.fd, parts.back(), &st);
-    if (k == Kind::missing) return std::nullopt;
-    if (k != Kind::regular) throw Refused(refusal(k, std::string(rel)));
-    // Opened for reading only now that it is known to be a regular file; O_NONBLOCK and a
-    // second fstat in case it was swapped meanwhile (same device and inode, still regular).
-    Fd f(::openat(dir.fd, parts.back().c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_NOCTTY | O_CLOEXEC));
-    if (f.fd < 0) throw Refused(line(rel) + " cannot be opened (" + std::strerror(errno) + ")");
-    struct stat again {};
-    if (::fstat(f.fd, &again) != 0 || !S_ISREG(again.st_mode) || again.st_dev != st.st_dev || again.st_ino != st.st_ino)
+    const os::Stat st = os::stat_at(dir, parts.back());
+    if (st.kind == Kind::missing) return std::nullopt;
+    if (st.kind != Kind::regular) throw Refused(refusal(st.kind, std::string(rel)));
+    // Opened for reading only now that it is known to be a regular file, and looked at again
+    // in case it was swapped meanwhile (the same file, still regular).
+    os::Stat again;
+    std::string why;
+    os::Node f = os::open_file(dir, parts.back(), &again, &why);
+    if (!f.ok()) throw Refused(line(rel) + " cannot be opened (" + why + ")");
+    if (again.kind != Kind::regular || again.id[0] != st.id[0] || again.id[1] != st.id[1])
         throw Refused(line(rel) + " changed while the grader opened it");
-    return std::make_pair(std::move(f), std::uint64_t(again.st_size));
-}
-
-std::string read_fd(int fd, std::uint64_t offset, std::size_t n) {
-    std::string s(n, '\0');
-    std::size_t got = 0;
-    while (got < n) {
-        const ssize_t r = ::pread(fd, s.data() + got, n - got, off_t(offset + got));
-        if (r < 0 && errno == EINTR) continue;
-        if (r <= 0) break;
-        got += std::size_t(r);
-    }
-    s.resize(got);
-    return s;
+    return std::make_pair(std::move(f), again.size);
 }
 
 std::string size_text(std::uint64_t n) {
@@ -220,11 +162,8 @@ std::string link_target(const fs::path& root, const std::string& rel) {
     const std::vector<std::string> parts = components(rel);
     Kind blocked = Kind::missing;
     std::string where;
-    Fd dir = walk(root, parts, parts.size() - 1, &blocked, &where);
-    if (dir.fd < 0) return "";
-    char buf[4096];
-    const ssize_t n = ::readlinkat(dir.fd, parts.back().c_str(), buf, sizeof buf);
-    return n > 0 ? std::string(buf, std::size_t(n)) : "";
+    os::Node dir = walk(root, parts, parts.size() - 1, &blocked, &where);
+    return dir.ok() ? os::link_target(dir, parts.back()) : "";
 }
 
 }  // namespace
@@ -248,10 +187,9 @@ Kind kind_of(const fs::path& root, std::string_view rel) {
     if (parts.empty()) return Kind::folder;
     Kind blocked = Kind::missing;
     std::string where;
-    Fd dir = walk(root, parts, parts.size() - 1, &blocked, &where);
-    if (dir.fd < 0) return blocked;
-    struct stat st {};
-    return kind_at(dir.fd, parts.back(), &st);
+    os::Node dir = walk(root, parts, parts.size() - 1, &blocked, &where);
+    if (!dir.ok()) return blocked;
+    return os::stat_at(dir, parts.back()).kind;
 }
 
 std::optional<std::string> read_if_present(const fs::path& root, std::string_view rel, std::size_t max_bytes) {
@@ -260,7 +198,7 @@ std::optional<std::string> read_if_present(const fs::path& root, std::string_vie
     if (f->second > max_bytes)
         throw Refused(line(rel) + " holds " + size_text(f->second) + ", more than the " + size_text(max_bytes) +
                       " the grader reads of it");
-    std::string bytes = read_fd(f->first.fd, 0, std::size_t(f->second));
+    std::string bytes = os::read_at(f->first, 0, std::size_t(f->second));
     if (bytes.size() != f->second) throw Refused(line(rel) + " could not be read whole");
     return bytes;
 }
@@ -275,42 +213,28 @@ std::string head_tail(const fs::path& root, std::string_view rel, std::size_t ke
     auto f = open_regular(root, rel);
     if (!f) return "";
     const std::uint64_t size = f->second, half = keep / 2;
-    if (size <= keep) return read_fd(f->first.fd, 0, std::size_t(size));
-    return read_fd(f->first.fd, 0, std::size_t(half)) + "\n[... " + std::to_string(size - 2 * half) +
-           " bytes elided ...]\n" + read_fd(f->first.fd, size - half, std::size_t(half));
+    if (size <= keep) return os::read_at(f->first, 0, std::size_t(size));
+    return os::read_at(f->first, 0, std::size_t(half)) + "\n[... " + std::to_string(size - 2 * half) +
+           " bytes elided ...]\n" + os::read_at(f->first, size - half, std::size_t(half));
 }
 
 std::vector<Entry> list(const fs::path& root, std::string_view rel, std::size_t max_entries) {
     const std::vector<std::string> parts = components(rel);
     Kind blocked = Kind::missing;
     std::string where;
-    Fd dir = walk(root, parts, parts.size(), &blocked, &where);
-    if (dir.fd < 0) {
+    os::Node dir = walk(root, parts, parts.size(), &blocked, &where);
+    if (!dir.ok()) {
         if (blocked == Kind::missing) throw Refused(shown(rel) + " is missing");
         throw Refused("your code left " + std::string(kind_name(blocked)) + " at " + line(where) +
                       ", where the grader expects a folder");
     }
-    const int listing = ::openat(dir.fd, ".", O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (listing < 0) throw Refused(shown(rel) + " cannot be listed (" + std::strerror(errno) + ")");
-    DIR* d = ::fdopendir(listing);
-    if (!d) {
-        ::close(listing);
-        throw Refused(shown(rel) + " cannot be listed");
-    }
+    std::vector<os::Named> named;
+    std::string why;
+    if (!os::list(dir, max_entries, named, &why)) throw Refused(shown(rel) + " cannot be listed (" + why + ")");
+    if (named.size() > max_entries)
+        throw Refused(shown(rel) + " holds more than " + std::to_string(max_entries) + " entries");
     std::vector<Entry> out;
-    while (dirent* e = ::readdir(d)) {
-        const std::string name = e->d_name;
-        if (name == "." || name == "..") continue;
-        if (out.size() >= max_entries) {
-            ::closedir(d);
-            throw Refused(shown(rel) + " holds more than " + std::to_string(max_entries) + " entries");
-        }
-        struct stat st {};
-        Entry en{name, kind_at(dir.fd, name, &st), 0};
-        if (en.kind == Kind::regular) en.size = std::uint64_t(st.st_size);
-        out.push_back(std::move(en));
-    }
-    ::closedir(d);
+    for (os::Named& n : named) out.push_back({std::move(n.name), n.st.kind, n.st.kind == Kind::regular ? n.st.size : 0});
     std::sort(out.begin(), out.end(), [](const Entry& a, const Entry& b) { return a.name < b.name; });
     return out;
 }
@@ -345,26 +269,14 @@ bool copy_tree(const fs::path& root, std::string_view rel, const fs::path& dst, 
                     if (bytes > max_bytes) throw Refused("");
                     const std::string data = read(root, child, std::size_t(max_bytes));
                     const fs::path to = p.to / e.name;
-                    const int out = ::open(to.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0600);
-                    if (out < 0) throw Refused("");
-                    std::size_t put = 0;
-                    while (put < data.size()) {
-                        const ssize_t w = ::write(out, data.data() + put, data.size() - put);
-                        if (w < 0 && errno == EINTR) continue;
-                        if (w <= 0) break;
-                        put += std::size_t(w);
-                    }
-                    const bool ok = put == data.size() && ::close(out) == 0;
-                    if (!ok) throw Refused("");
+                    if (!os::write_new(to, data)) throw Refused("");
                 } else {
                     // Kept as what they are, so that a reader of the copy refuses them by name
                     // as it would have refused the original: a link with the same target (never
                     // followed), a FIFO for a FIFO or any other special file.
                     const fs::path to = p.to / e.name;
                     const std::string target = e.kind == Kind::link ? link_target(root, child) : "";
-                    const bool made = e.kind == Kind::link && !target.empty() ? ::symlink(target.c_str(), to.c_str()) == 0
-                                                                              : ::mkfifo(to.c_str(), 0600) == 0;
-                    if (!made) throw Refused("");
+                    if (!os::make_special(to, e.kind, target)) throw Refused("");
                     if (skipped) skipped->push_back(line(child) + ": " + kind_name(e.kind));
                 }
             }
