@@ -129,7 +129,9 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/reference/CMakeLists.txt)
   add_subdirectory(reference)
 endif()
 add_subdirectory(scenes)
-if(BUMPLAB_WITH_GRADER)
+# On Windows the grader's parts that build there so far (its runner of children and its
+# readers, with their tests: grader/CMakeLists.txt), not the grader itself.
+if(BUMPLAB_WITH_GRADER OR WIN32)
   add_subdirectory(grader)
 endif()
 include(cmake/SystemTests.cmake)

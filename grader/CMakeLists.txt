@@ -1,28 +1,6 @@
 # The grader: the probe library every lab's probe links, and the grader executable.
 find_package(nlohmann_json 3 REQUIRED)
 
-# probe_main.cpp (compiled into each liblabNN_probe.so, cmake/AddLab.cmake) holds
-# bumplab_probe_main(), which every liblabNN_probe.so exports and the
-# probe's main() (probe_launcher.cpp, in cmake/AddLab.cmake) calls once its system call filter
-# is in place. Position-independent: it goes into those shared libraries.
-# The probes' system call filters (isolation/syscall_filter.hpp), the Linux sandbox's part in
-# each probe: the launcher's and, in bumplab_probe, each case's. Without the Linux sandbox
-# nothing (BUMPLAB_SYSCALL_FILTER undefined: the probe installs no filter).
-if(BUMPLAB_LINUX_SANDBOX)
-  add_library(bumplab_probe_filter STATIC isolation/syscall_filter.cpp)
-  target_link_libraries(bumplab_probe_filter PUBLIC PkgConfig::SECCOMP)
-  target_compile_definitions(bumplab_probe_filter PUBLIC BUMPLAB_SYSCALL_FILTER)
-  target_include_directories(bumplab_probe_filter PUBLIC ${CMAKE_SOURCE_DIR})
-  target_compile_options(bumplab_probe_filter PRIVATE -Wall -Wextra)
-  set_target_properties(bumplab_probe_filter PROPERTIES POSITION_INDEPENDENT_CODE ON)
-else()
-  add_library(bumplab_probe_filter INTERFACE)
-endif()
-add_library(bumplab_probe STATIC probe.cpp)
-target_link_libraries(bumplab_probe PUBLIC bumplab_gl nlohmann_json::nlohmann_json bumplab_probe_filter)
-target_include_directories(bumplab_probe PUBLIC ${CMAKE_SOURCE_DIR})
-set_target_properties(bumplab_probe PROPERTIES POSITION_INDEPENDENT_CODE ON)
-
 # Isolation (isolation/isolation.hpp): how the grader runs a child it does not trust, in one
 # library; the rest of the grader knows only its API. The direct sandbox everywhere, the Linux
 # sandbox where BUMPLAB_LINUX_SANDBOX is on.
@@ -51,6 +29,44 @@ if(WIN32)
 else()
   set(untrusted_sources untrusted.cpp untrusted_posix.cpp)
 endif()
+# The parts above on every system, with their tests beside them (run under Wine by
+# tools/windows-check): the runner of children and the readers of what they leave.
+find_package(doctest REQUIRED)
+add_executable(grader_isolation_test isolation/isolation_test.cpp)
+target_link_libraries(grader_isolation_test PRIVATE doctest::doctest bumplab_isolation)
+add_test(NAME "grader isolation: every sandbox gives the same verdicts" COMMAND grader_isolation_test)
+add_executable(grader_untrusted_os_test untrusted_os_test.cpp ${untrusted_sources})
+target_link_libraries(grader_untrusted_os_test PRIVATE doctest::doctest bumplab_core nlohmann_json::nlohmann_json)
+target_include_directories(grader_untrusted_os_test PRIVATE ${CMAKE_SOURCE_DIR})
+add_test(NAME "grader reads what children leave, on every system" COMMAND grader_untrusted_os_test)
+# Windows and macOS: so far only these (docs/platforms.md: what the self-check still needs there).
+if(NOT BUMPLAB_WITH_GRADER)
+  return()
+endif()
+
+
+# probe_main.cpp (compiled into each liblabNN_probe.so, cmake/AddLab.cmake) holds
+# bumplab_probe_main(), which every liblabNN_probe.so exports and the
+# probe's main() (probe_launcher.cpp, in cmake/AddLab.cmake) calls once its system call filter
+# is in place. Position-independent: it goes into those shared libraries.
+# The probes' system call filters (isolation/syscall_filter.hpp), the Linux sandbox's part in
+# each probe: the launcher's and, in bumplab_probe, each case's. Without the Linux sandbox
+# nothing (BUMPLAB_SYSCALL_FILTER undefined: the probe installs no filter).
+if(BUMPLAB_LINUX_SANDBOX)
+  add_library(bumplab_probe_filter STATIC isolation/syscall_filter.cpp)
+  target_link_libraries(bumplab_probe_filter PUBLIC PkgConfig::SECCOMP)
+  target_compile_definitions(bumplab_probe_filter PUBLIC BUMPLAB_SYSCALL_FILTER)
+  target_include_directories(bumplab_probe_filter PUBLIC ${CMAKE_SOURCE_DIR})
+  target_compile_options(bumplab_probe_filter PRIVATE -Wall -Wextra)
+  set_target_properties(bumplab_probe_filter PROPERTIES POSITION_INDEPENDENT_CODE ON)
+else()
+  add_library(bumplab_probe_filter INTERFACE)
+endif()
+add_library(bumplab_probe STATIC probe.cpp)
+target_link_libraries(bumplab_probe PUBLIC bumplab_gl nlohmann_json::nlohmann_json bumplab_probe_filter)
+target_include_directories(bumplab_probe PUBLIC ${CMAKE_SOURCE_DIR})
+set_target_properties(bumplab_probe PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 add_executable(bumplab_grader grader_main.cpp grading_config.cpp grading_settings.cpp rubric_schema.cpp grading_stage.cpp grading_plan.cpp grading_probes.cpp grading_score.cpp grading_reference.cpp grading_grade.cpp outputs.cpp ${untrusted_sources} metrics.cpp metrics_geometry.cpp report.cpp attribution.cpp)
 target_link_libraries(bumplab_grader PRIVATE bumplab_isolation bumplab_core bumplab_meshio nlohmann_json::nlohmann_json PkgConfig::STB)
 target_compile_options(bumplab_grader PRIVATE -Wall -Wextra)
@@ -61,11 +77,6 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set(have_grader_tests ON)
 endif()
 if(have_grader_tests)
-  find_package(doctest REQUIRED)
-  # The isolation module's API, for every sandbox this build has (isolation/isolation_test.cpp).
-  add_executable(grader_isolation_test isolation/isolation_test.cpp)
-  target_link_libraries(grader_isolation_test PRIVATE doctest::doctest bumplab_isolation)
-  add_test(NAME "grader isolation: every sandbox gives the same verdicts" COMMAND grader_isolation_test)
   # The grader's steps, each with its unit tests beside it: plan, score (grading_*_test.cpp).
   add_executable(grader_plan_test grading_plan_test.cpp grading_plan.cpp grading_config.cpp rubric_schema.cpp)
   target_link_libraries(grader_plan_test PRIVATE doctest::doctest bumplab_core nlohmann_json::nlohmann_json)
@@ -93,11 +104,6 @@ if(have_grader_tests)
                         nlohmann_json::nlohmann_json PkgConfig::STB)
   target_include_directories(grader_untrusted_test PRIVATE ${CMAKE_SOURCE_DIR})
   add_test(NAME "grader reads what children leave as hostile data" COMMAND grader_untrusted_test)
-  # The same readers' refusals on every system (run under Wine by tools/windows-check too).
-  add_executable(grader_untrusted_portable_test tests/untrusted_portable_test.cpp ${untrusted_sources})
-  target_link_libraries(grader_untrusted_portable_test PRIVATE doctest::doctest bumplab_core nlohmann_json::nlohmann_json)
-  target_include_directories(grader_untrusted_portable_test PRIVATE ${CMAKE_SOURCE_DIR})
-  add_test(NAME "grader reads what children leave, on every system" COMMAND grader_untrusted_portable_test)
   add_executable(grader_attribution_test tests/attribution_test.cpp attribution.cpp report.cpp ${untrusted_sources})
   target_link_libraries(grader_attribution_test PRIVATE doctest::doctest bumplab_core nlohmann_json::nlohmann_json)
   target_include_directories(grader_attribution_test PRIVATE ${CMAKE_SOURCE_DIR})

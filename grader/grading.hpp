@@ -28,16 +28,25 @@
 #include <csignal>
 #include <cstring>
 #include <sys/stat.h>
-#include <sys/statvfs.h>
 #include <thread>
 #include <fcntl.h>
+#ifdef _WIN32
+#include <io.h>
+#ifndef NOMINMAX
+#define NOMINMAX  // std::min and std::max, not windows.h's macros
+#endif
+#include <windows.h>
+#else
 #include <sys/file.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
+#endif
 
 #include <nlohmann/json.hpp>
 
 #include "framework/error.hpp"
 #include "framework/image.hpp"
+#include "framework/platform.hpp"
 #include "grader/metrics.hpp"
 #include "grader/outputs.hpp"
 #include "grader/grading_plan.hpp"

@@ -50,7 +50,7 @@ struct Reference {
     // The run that makes the entry DIR: in a private folder, renamed into place.
     ProbeJob job_in(const LabInfo& lab, const RubricTest& t, const std::map<std::string, std::string>& inputs,
                     const fs::path& dir) const {
-        const fs::path tmp = dir.string() + ".tmp." + std::to_string(::getpid());
+        const fs::path tmp = dir.string() + ".tmp." + std::to_string(bumplab::process_id());
         return ProbeJob{&lab, t.spec.at("case"), cfg.source_dir + "/solutions/" + lab.folder, {cfg.solution_lib_dir}, inputs, tmp, {}};
     }
 
@@ -69,7 +69,20 @@ struct Reference {
     };
     std::map<std::string, Claim> claims{};  // by the claimed run's folder (job().dir), this grading's
 
+    // On Windows the lock is LockFileEx's on the file's first byte (also dropped by the system
+    // with the handle, when the file is closed or the grader dies).
     static int lock_entry(const fs::path& dir, bool wait) {
+#ifdef _WIN32
+        const int fd = ::_wopen(bumplab::path_from_utf8(dir.string() + ".lock").c_str(), _O_RDWR | _O_CREAT | _O_NOINHERIT | _O_BINARY,
+                                _S_IREAD | _S_IWRITE);
+        if (fd < 0) return -1;
+        OVERLAPPED first{};
+        if (!LockFileEx(reinterpret_cast<HANDLE>(_get_osfhandle(fd)), LOCKFILE_EXCLUSIVE_LOCK | (wait ? 0 : LOCKFILE_FAIL_IMMEDIATELY),
+                        0, 1, 0, &first)) {
+            ::close(fd);
+            return -2;
+        }
+#else
         const int fd = ::open((dir.string() + ".lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
         if (fd < 0) return -1;  // no lock (a read-only cache folder): the entry is made anyway
         while (::flock(fd, wait ? LOCK_EX : LOCK_EX | LOCK_NB) != 0) {
@@ -77,6 +90,7 @@ struct Reference {
             ::close(fd);
             return -2;  // held by another grading
         }
+#endif
         return fd;
     }
 

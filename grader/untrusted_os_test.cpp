@@ -1,4 +1,4 @@
-// grader/untrusted on every system it is built for: the same refusals on POSIX
+// grader/untrusted_os.hpp through grader/untrusted.hpp, on every system it is built for: the same refusals on POSIX
 // (untrusted_posix.cpp) and Windows (untrusted_windows.cpp, run under Wine by
 // tools/windows-check). What only POSIX can leave (a FIFO, a socket, a sparse file of 64 GiB)
 // is untrusted_test.cpp's; here: regular files and their caps, folders in a file's place,
