@@ -145,6 +145,9 @@ include(cmake/Sanitizers.cmake OPTIONAL)       # fuzzers and unit tests under AS
 if(EXISTS ${CMAKE_SOURCE_DIR}/tools/windows/test_tools.py)
   add_test(NAME "portable: the Windows and macOS checks' judges, scripts and presets"
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tools/windows/test_tools.py ${CMAKE_SOURCE_DIR})
+  # Each handout's "On your system" section is docs/systems.md's, with the lab's number.
+  add_test(NAME "handouts: each says per system what to install and type (docs/systems.md)"
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tools/handout_systems.py ${CMAKE_SOURCE_DIR})
   # OpenGL 4.1 core, macOS's ceiling, in every file of the student's part (framework/gl.hpp),
   # against the OpenGL registry that python3-glad (the loader's generator) ships.
   find_file(BUMPLAB_GL_XML gl.xml PATHS /usr/lib/python3/dist-packages/glad/files NO_DEFAULT_PATH)
