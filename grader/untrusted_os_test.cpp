@@ -1,5 +1,5 @@
-// grader/untrusted_os.hpp through grader/untrusted.hpp, on every system it is built for: the same refusals on POSIX
-// (untrusted_posix.cpp) and Windows (untrusted_windows.cpp, run under Wine by
+// grader/untrusted_os.hpp through grader/untrusted.hpp, on every system it is built for: the same
+// refusals on POSIX (untrusted_posix.cpp) and Windows (untrusted_windows.cpp, run under Wine by
 // tools/windows-check). What only POSIX can leave (a FIFO, a socket, a sparse file of 64 GiB)
 // is untrusted_test.cpp's; here: regular files and their caps, folders in a file's place,
 // links to a file and to a folder outside, paths that climb, names that are not ASCII, and on
@@ -30,7 +30,8 @@ struct Folder {
     Folder() {
         static int made = 0;
         root = fs::temp_directory_path() /
-               ("bumplab-untrusted-portable-" + std::to_string(bumplab::process_id()) + "-" + std::to_string(++made));
+               ("bumplab-untrusted-portable-" + std::to_string(bumplab::process_id()) + "-" +
+                std::to_string(++made));
         fs::remove_all(root);
         fs::create_directories(root / "run" / "out");
     }
@@ -49,11 +50,15 @@ struct Folder {
 // under Wine).
 void make_link(const fs::path& target, const fs::path& at, bool folder, std::error_code& ec) {
 #ifdef _WIN32
-    const DWORD flags = 0x2 /* SYMBOLIC_LINK_FLAG_ALLOW_UNPRIVILEGED_CREATE */ | (folder ? SYMBOLIC_LINK_FLAG_DIRECTORY : 0);
-    if (!CreateSymbolicLinkW(at.c_str(), target.c_str(), flags)) ec = std::error_code(int(GetLastError()), std::system_category());
+    const DWORD flags = 0x2 /* SYMBOLIC_LINK_FLAG_ALLOW_UNPRIVILEGED_CREATE */ |
+                        (folder ? SYMBOLIC_LINK_FLAG_DIRECTORY : 0);
+    if (!CreateSymbolicLinkW(at.c_str(), target.c_str(), flags))
+        ec = std::error_code(int(GetLastError()), std::system_category());
 #else
-    if (folder) fs::create_directory_symlink(target, at, ec);
-    else fs::create_symlink(target, at, ec);
+    if (folder)
+        fs::create_directory_symlink(target, at, ec);
+    else
+        fs::create_symlink(target, at, ec);
 #endif
 }
 
@@ -72,26 +77,34 @@ TEST_CASE("regular files: read whole, capped before a byte is read, head and tai
     Folder f;
     f.put("out/manifest.json", "{\"outputs\": []}");
     CHECK(u::read(f.run(), "out/manifest.json", 100) == "{\"outputs\": []}");
-    CHECK(refusal([&] { u::read(f.run(), "out/manifest.json", 4); }).find("more than the 4 bytes") != std::string::npos);
+    CHECK(refusal([&] {
+              u::read(f.run(), "out/manifest.json", 4);
+          }).find("more than the 4 bytes") != std::string::npos);
     f.put("log.txt", std::string(10000, 'a') + "END");
     const std::string log = u::head_tail(f.run(), "log.txt", 64);
     CHECK(log.rfind("aaaa", 0) == 0);
     CHECK(log.find("bytes elided") != std::string::npos);
     CHECK(log.substr(log.size() - 3) == "END");
     CHECK(!u::read_if_present(f.run(), "absent.json", 100));
-    CHECK(refusal([&] { u::read(f.run(), "absent.json", 100); }).find("is missing") != std::string::npos);
+    CHECK(refusal([&] { u::read(f.run(), "absent.json", 100); }).find("is missing") !=
+          std::string::npos);
     CHECK(u::head_tail(f.run(), "absent.txt", 64).empty());
 }
 
 TEST_CASE("a folder in a file's place, a file in a folder's place, paths that climb") {
     Folder f;
     fs::create_directory(f.run() / "status.json");
-    CHECK(refusal([&] { u::read(f.run(), "status.json", 100); }).find("a folder at status.json") != std::string::npos);
-    f.put("plain", "x");
-    CHECK(refusal([&] { u::read(f.run(), "plain/manifest.json", 100); }).find("a regular file at plain, where the grader expects a folder") !=
+    CHECK(refusal([&] { u::read(f.run(), "status.json", 100); }).find("a folder at status.json") !=
           std::string::npos);
-    CHECK(refusal([&] { u::read(f.run(), "../secret", 100); }).find("not a plain path") != std::string::npos);
-    CHECK(refusal([&] { u::read(f.run(), "out//x", 100); }).find("not a plain path") != std::string::npos);
+    f.put("plain", "x");
+    CHECK(refusal([&] {
+              u::read(f.run(), "plain/manifest.json", 100);
+          }).find("a regular file at plain, where the grader expects a folder") !=
+          std::string::npos);
+    CHECK(refusal([&] { u::read(f.run(), "../secret", 100); }).find("not a plain path") !=
+          std::string::npos);
+    CHECK(refusal([&] { u::read(f.run(), "out//x", 100); }).find("not a plain path") !=
+          std::string::npos);
     CHECK(u::kind_of(f.run(), "status.json") == u::Kind::folder);
     CHECK(u::kind_of(f.run(), "plain") == u::Kind::regular);
     CHECK(u::kind_of(f.run(), "nothing") == u::Kind::missing);
@@ -101,7 +114,8 @@ TEST_CASE("a folder in a file's place, a file in a folder's place, paths that cl
 // makes them there with ln -s: Wine's CreateSymbolicLinkW says yes and makes nothing), else
 // made here. Each must exist, or the test fails: it never passes without its input.
 fs::path hostile_links(const Folder& f) {
-    if (const char* given = std::getenv("BUMPLAB_HOSTILE_FOLDER")) return bumplab::path_from_utf8(given) / "run";
+    if (const char* given = std::getenv("BUMPLAB_HOSTILE_FOLDER"))
+        return bumplab::path_from_utf8(given) / "run";
     std::ofstream(f.root / "secret.txt") << "the solution";
     fs::create_directories(f.root / "elsewhere");
     std::ofstream(f.root / "elsewhere" / "manifest.json") << "{}";
@@ -118,11 +132,14 @@ fs::path hostile_links(const Folder& f) {
 TEST_CASE("links to a file and to a folder outside are refused by name, their targets not read") {
     Folder f;
     const fs::path run = hostile_links(f);
-    REQUIRE_MESSAGE(fs::exists(run / "status.json"), "no link at ", run / "status.json", ": set BUMPLAB_HOSTILE_FOLDER");
+    REQUIRE_MESSAGE(fs::exists(run / "status.json"), "no link at ", run / "status.json",
+                    ": set BUMPLAB_HOSTILE_FOLDER");
     REQUIRE_MESSAGE(fs::exists(run / "out" / "manifest.json"), "no folder link at ", run / "out");
-    CHECK(refusal([&] { u::read(run, "status.json", 100); }).find("symbolic link at status.json") != std::string::npos);
-    CHECK(refusal([&] { u::read(run, "out/manifest.json", 100); }).find("symbolic link at out, where the grader expects a folder") !=
+    CHECK(refusal([&] { u::read(run, "status.json", 100); }).find("symbolic link at status.json") !=
           std::string::npos);
+    CHECK(refusal([&] {
+              u::read(run, "out/manifest.json", 100);
+          }).find("symbolic link at out, where the grader expects a folder") != std::string::npos);
     CHECK(u::kind_of(run, "out") == u::Kind::link);
     CHECK(u::kind_of(run, "status.json") == u::Kind::link);
     const std::vector<u::Entry> entries = u::list(run, "", 10);
@@ -145,7 +162,8 @@ TEST_CASE("a folder's listing: sorted, kinds and sizes, capped; names that are n
     CHECK(entries[1].kind == u::Kind::folder);
     CHECK(entries[2].size == 12);
     CHECK(u::read(f.run(), "out/Grüße aus Köln.png", 10) == "png");
-    CHECK(refusal([&] { u::list(f.run(), "out", 2); }).find("holds more than 2 entries") != std::string::npos);
+    CHECK(refusal([&] { u::list(f.run(), "out", 2); }).find("holds more than 2 entries") !=
+          std::string::npos);
     CHECK(refusal([&] { u::list(f.run(), "missing", 2); }).find("is missing") != std::string::npos);
 }
 

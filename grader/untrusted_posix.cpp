@@ -1,13 +1,14 @@
 // grader/untrusted_os.hpp on POSIX: O_PATH descriptors (which open nothing: no FIFO's open,
 // no device's), openat with O_NOFOLLOW, and fstat before each step.
-#include "grader/untrusted_os.hpp"
-
-#include <cerrno>
-#include <cstring>
 #include <dirent.h>
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+#include "grader/untrusted_os.hpp"
 
 namespace fs = std::filesystem;
 
@@ -53,7 +54,8 @@ Stat stat_of(const struct stat& st) {
 
 Node open_root(const fs::path& root) {
     Node n = node(::open(root.c_str(), O_PATH | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC));
-    if (!n.ok()) throw Refused("its folder cannot be opened (" + std::string(std::strerror(errno)) + ")");
+    if (!n.ok())
+        throw Refused("its folder cannot be opened (" + std::string(std::strerror(errno)) + ")");
     return n;
 }
 
@@ -71,7 +73,8 @@ Node enter(Node dir, const std::string& name) {
 
 Node open_file(const Node& dir, const std::string& name, Stat* again, std::string* why) {
     // O_NONBLOCK: a FIFO swapped in since the look does not block the grader.
-    Node f = node(::openat(fd(dir), name.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_NOCTTY | O_CLOEXEC));
+    Node f = node(
+        ::openat(fd(dir), name.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_NOCTTY | O_CLOEXEC));
     if (!f.ok()) {
         *why = std::strerror(errno);
         return f;

@@ -7,22 +7,25 @@
 // on the way is held open without FILE_SHARE_DELETE, so none can be renamed, removed or
 // replaced by a junction while the grader is below it; the names are joined onto the final
 // path of their folder (GetFinalPathNameByHandleW), and what a name opens must be at that
-// path: a link followed all the same (Wine follows Unix links to files) is refused as one. Names are UTF-16 on Windows and UTF-8 here
-// (bumplab::path_from_utf8). Windows has no FIFOs, sockets or device files in its file
-// system, and a user may make a link only in developer mode, so copy_tree() cannot keep a
-// special entry as what it is there: make_special() fails, and so the copy (the batch's
-// gate copy, grader/grading_probes.cpp) is refused whole, as for any other copy that fails.
-#include "grader/untrusted_os.hpp"
-
+// path: a link followed all the same (Wine follows Unix links to files) is refused as one. Names
+// are UTF-16 on Windows and UTF-8 here (bumplab::path_from_utf8). Windows has no FIFOs, sockets or
+// device files in its file system, and a user may make a link only in developer mode, so
+// copy_tree() cannot keep a special entry as what it is there: make_special() fails, and so the
+// copy (the batch's gate copy, grader/grading_probes.cpp) is refused whole, as for any other copy
+// that fails.
 #include <windows.h>
 
 #include "framework/platform.hpp"
+#include "grader/untrusted_os.hpp"
 
 namespace fs = std::filesystem;
 
 namespace grader::untrusted::os {
 
-Node::Node(Node&& o) noexcept : handle(o.handle), path(std::move(o.path)), parent(std::move(o.parent)) { o.handle = -1; }
+Node::Node(Node&& o) noexcept
+    : handle(o.handle), path(std::move(o.path)), parent(std::move(o.parent)) {
+    o.handle = -1;
+}
 Node& Node::operator=(Node&& o) noexcept {
     std::swap(handle, o.handle);
     std::swap(path, o.path);
@@ -61,23 +64,26 @@ std::wstring final_path(HANDLE f) {
 // as a plain file, so the final path is what tells it there.
 Node open_as_itself(const fs::path& path, bool read, bool* redirected = nullptr) {
     Node n;
-    const HANDLE f = CreateFileW(path.c_str(), read ? GENERIC_READ : FILE_READ_ATTRIBUTES,
-                                 FILE_SHARE_READ | FILE_SHARE_WRITE, nullptr, OPEN_EXISTING,
-                                 FILE_FLAG_OPEN_REPARSE_POINT | FILE_FLAG_BACKUP_SEMANTICS, nullptr);
+    const HANDLE f =
+        CreateFileW(path.c_str(), read ? GENERIC_READ : FILE_READ_ATTRIBUTES,
+                    FILE_SHARE_READ | FILE_SHARE_WRITE, nullptr, OPEN_EXISTING,
+                    FILE_FLAG_OPEN_REPARSE_POINT | FILE_FLAG_BACKUP_SEMANTICS, nullptr);
     if (f == INVALID_HANDLE_VALUE) return n;
     n.handle = reinterpret_cast<std::intptr_t>(f);
     const std::wstring real = final_path(f);
     n.path = real.empty() ? path : fs::path(real);
     if (redirected) {
         const std::wstring& asked = path.native();
-        *redirected = real.empty() || CompareStringOrdinal(real.c_str(), int(real.size()), asked.c_str(),
-                                                           int(asked.size()), TRUE) != CSTR_EQUAL;
+        *redirected =
+            real.empty() || CompareStringOrdinal(real.c_str(), int(real.size()), asked.c_str(),
+                                                 int(asked.size()), TRUE) != CSTR_EQUAL;
     }
     return n;
 }
 
 Kind kind_of_attributes(DWORD attributes) {
-    if (attributes & FILE_ATTRIBUTE_REPARSE_POINT) return Kind::link;  // links, junctions, mount points, ...
+    if (attributes & FILE_ATTRIBUTE_REPARSE_POINT)
+        return Kind::link;  // links, junctions, mount points, ...
     if (attributes & FILE_ATTRIBUTE_DIRECTORY) return Kind::folder;
     if (attributes & FILE_ATTRIBUTE_DEVICE) return Kind::device;
     return Kind::regular;
@@ -91,10 +97,13 @@ Stat stat_of(const Node& n) {
     s.kind = kind_of_attributes(info.dwFileAttributes);
     if (s.kind == Kind::regular) {
         const DWORD type = GetFileType(h(n));
-        if (type == FILE_TYPE_PIPE) s.kind = Kind::fifo;
-        else if (type != FILE_TYPE_DISK) s.kind = Kind::device;
+        if (type == FILE_TYPE_PIPE)
+            s.kind = Kind::fifo;
+        else if (type != FILE_TYPE_DISK)
+            s.kind = Kind::device;
     }
-    if (s.kind == Kind::regular) s.size = (std::uint64_t(info.nFileSizeHigh) << 32) | info.nFileSizeLow;
+    if (s.kind == Kind::regular)
+        s.size = (std::uint64_t(info.nFileSizeHigh) << 32) | info.nFileSizeLow;
     s.id[0] = info.dwVolumeSerialNumber;
     s.id[1] = (std::uint64_t(info.nFileIndexHigh) << 32) | info.nFileIndexLow;
     return s;
@@ -108,7 +117,8 @@ bool plain(const std::string& name) {
     for (char& c : stem) c = char(std::toupper(static_cast<unsigned char>(c)));
     for (const char* d : {"CON", "PRN", "AUX", "NUL"})
         if (stem == d) return false;
-    return !((stem.size() == 4 && (stem.rfind("COM", 0) == 0 || stem.rfind("LPT", 0) == 0)) && std::isdigit(stem[3]));
+    return !((stem.size() == 4 && (stem.rfind("COM", 0) == 0 || stem.rfind("LPT", 0) == 0)) &&
+             std::isdigit(stem[3]));
 }
 
 }  // namespace
@@ -124,7 +134,8 @@ Stat stat_at(const Node& dir, const std::string& name) {
     if (!plain(name)) return Stat{};
     const fs::path path = dir.path / bumplab::path_from_utf8(name);
     WIN32_FIND_DATAW found{};
-    const HANDLE search = FindFirstFileExW(path.c_str(), FindExInfoBasic, &found, FindExSearchNameMatch, nullptr, 0);
+    const HANDLE search =
+        FindFirstFileExW(path.c_str(), FindExInfoBasic, &found, FindExSearchNameMatch, nullptr, 0);
     if (search == INVALID_HANDLE_VALUE) return Stat{};
     FindClose(search);
     Stat listed;
@@ -180,8 +191,8 @@ std::string read_at(const Node& file, std::uint64_t offset, std::size_t n) {
 
 bool list(const Node& dir, std::size_t max_entries, std::vector<Named>& out, std::string* why) {
     WIN32_FIND_DATAW found{};
-    const HANDLE search =
-        FindFirstFileExW((dir.path / L"*").c_str(), FindExInfoBasic, &found, FindExSearchNameMatch, nullptr, 0);
+    const HANDLE search = FindFirstFileExW((dir.path / L"*").c_str(), FindExInfoBasic, &found,
+                                           FindExSearchNameMatch, nullptr, 0);
     if (search == INVALID_HANDLE_VALUE) {
         if (GetLastError() == ERROR_FILE_NOT_FOUND) return true;
         *why = error_text();
@@ -197,7 +208,9 @@ bool list(const Node& dir, std::size_t max_entries, std::vector<Named>& out, std
     return true;
 }
 
-std::string link_target(const Node&, const std::string&) { return ""; }  // not needed: make_special fails
+std::string link_target(const Node&, const std::string&) {
+    return "";
+}  // not needed: make_special fails
 
 bool write_new(const fs::path& to, const std::string& data) {
     const HANDLE f = CreateFileW(to.c_str(), GENERIC_WRITE, 0, nullptr, CREATE_NEW,

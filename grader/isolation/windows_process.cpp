@@ -23,9 +23,9 @@
 // stdout and stderr go to one temporary file that is deleted when closed, inherited by the
 // child alone (PROC_THREAD_ATTRIBUTE_HANDLE_LIST); stdin is NUL. No error dialog: the job's
 // JOB_OBJECT_LIMIT_DIE_ON_UNHANDLED_EXCEPTION ends a crashing child at once.
-#include "grader/isolation/process.hpp"
-
 #include <windows.h>
+
+#include "grader/isolation/process.hpp"
 // after windows.h, which it needs
 #include <psapi.h>
 
@@ -56,8 +56,10 @@ std::wstring quoted(const std::wstring& arg) {
             ++backslashes;
             continue;
         }
-        if (c == L'"') out.append(backslashes * 2 + 1, L'\\');
-        else out.append(backslashes, L'\\');
+        if (c == L'"')
+            out.append(backslashes * 2 + 1, L'\\');
+        else
+            out.append(backslashes, L'\\');
         backslashes = 0;
         out += c;
     }
@@ -81,12 +83,15 @@ std::wstring environment_block(const std::vector<std::string>& env) {
 std::string last_error(const char* what) {
     const DWORD code = GetLastError();
     wchar_t* text = nullptr;
-    FormatMessageW(FORMAT_MESSAGE_ALLOCATE_BUFFER | FORMAT_MESSAGE_FROM_SYSTEM | FORMAT_MESSAGE_IGNORE_INSERTS, nullptr,
-                   code, 0, reinterpret_cast<wchar_t*>(&text), 0, nullptr);
+    FormatMessageW(
+        FORMAT_MESSAGE_ALLOCATE_BUFFER | FORMAT_MESSAGE_FROM_SYSTEM | FORMAT_MESSAGE_IGNORE_INSERTS,
+        nullptr, code, 0, reinterpret_cast<wchar_t*>(&text), 0, nullptr);
     std::string message = text ? bumplab::utf8_from_path(fs::path(std::wstring(text))) : "";
     if (text) LocalFree(text);
-    while (!message.empty() && (message.back() == '\n' || message.back() == '\r')) message.pop_back();
-    return std::string(what) + " failed: " + message + " (Windows error " + std::to_string(code) + ")";
+    while (!message.empty() && (message.back() == '\n' || message.back() == '\r'))
+        message.pop_back();
+    return std::string(what) + " failed: " + message + " (Windows error " + std::to_string(code) +
+           ")";
 }
 
 struct Handle {
@@ -104,28 +109,35 @@ HANDLE make_job(const Limits& lim) {
     if (!job) return nullptr;
     JOBOBJECT_EXTENDED_LIMIT_INFORMATION info{};
     auto& basic = info.BasicLimitInformation;
-    basic.LimitFlags = JOB_OBJECT_LIMIT_KILL_ON_JOB_CLOSE | JOB_OBJECT_LIMIT_DIE_ON_UNHANDLED_EXCEPTION |
-                       JOB_OBJECT_LIMIT_JOB_TIME | JOB_OBJECT_LIMIT_PROCESS_MEMORY | JOB_OBJECT_LIMIT_ACTIVE_PROCESS;
+    basic.LimitFlags = JOB_OBJECT_LIMIT_KILL_ON_JOB_CLOSE |
+                       JOB_OBJECT_LIMIT_DIE_ON_UNHANDLED_EXCEPTION | JOB_OBJECT_LIMIT_JOB_TIME |
+                       JOB_OBJECT_LIMIT_PROCESS_MEMORY | JOB_OBJECT_LIMIT_ACTIVE_PROCESS;
     basic.PerJobUserTimeLimit.QuadPart = LONGLONG(lim.cpu_seconds * 1e7);  // 100 ns units
     basic.ActiveProcessLimit = DWORD(std::max(1LL, lim.processes));
     info.ProcessMemoryLimit = SIZE_T(lim.address_space_bytes);
-    SetInformationJobObject(job, JobObjectExtendedLimitInformation, &info, sizeof info);  // best effort: see above
+    SetInformationJobObject(job, JobObjectExtendedLimitInformation, &info,
+                            sizeof info);  // best effort: see above
     return job;
 }
 
-double seconds(const FILETIME& t) { return double((ULONGLONG(t.dwHighDateTime) << 32) | t.dwLowDateTime) / 1e7; }
+double seconds(const FILETIME& t) {
+    return double((ULONGLONG(t.dwHighDateTime) << 32) | t.dwLowDateTime) / 1e7;
+}
 
 // The job's CPU time in seconds, or the first process's, or its main thread's, whichever is
 // largest (under Wine only the thread's counts: see above).
 double cpu_used(HANDLE job, HANDLE process, HANDLE thread) {
     JOBOBJECT_BASIC_ACCOUNTING_INFORMATION acc{};
     double job_time = 0;
-    if (QueryInformationJobObject(job, JobObjectBasicAccountingInformation, &acc, sizeof acc, nullptr))
+    if (QueryInformationJobObject(job, JobObjectBasicAccountingInformation, &acc, sizeof acc,
+                                  nullptr))
         job_time = double(acc.TotalUserTime.QuadPart + acc.TotalKernelTime.QuadPart) / 1e7;
     FILETIME created, exited, kernel, user;
     double own = 0, main_thread = 0;
-    if (GetProcessTimes(process, &created, &exited, &kernel, &user)) own = seconds(kernel) + seconds(user);
-    if (GetThreadTimes(thread, &created, &exited, &kernel, &user)) main_thread = seconds(kernel) + seconds(user);
+    if (GetProcessTimes(process, &created, &exited, &kernel, &user))
+        own = seconds(kernel) + seconds(user);
+    if (GetThreadTimes(thread, &created, &exited, &kernel, &user))
+        main_thread = seconds(kernel) + seconds(user);
     return std::max({job_time, own, main_thread});
 }
 
@@ -133,11 +145,13 @@ double cpu_used(HANDLE job, HANDLE process, HANDLE thread) {
 long long memory_used(HANDLE job, HANDLE process) {
     JOBOBJECT_EXTENDED_LIMIT_INFORMATION info{};
     long long peak = 0;
-    if (QueryInformationJobObject(job, JobObjectExtendedLimitInformation, &info, sizeof info, nullptr))
+    if (QueryInformationJobObject(job, JobObjectExtendedLimitInformation, &info, sizeof info,
+                                  nullptr))
         peak = (long long)info.PeakProcessMemoryUsed;
     PROCESS_MEMORY_COUNTERS counters{};
     if (K32GetProcessMemoryInfo(process, &counters, sizeof counters))
-        peak = std::max(peak, (long long)std::max(counters.PagefileUsage, counters.PeakPagefileUsage));
+        peak =
+            std::max(peak, (long long)std::max(counters.PagefileUsage, counters.PeakPagefileUsage));
     return peak;
 }
 
@@ -146,10 +160,12 @@ long long largest_file(const std::vector<std::string>& dirs) {
     long long largest = 0;
     std::error_code ec;
     for (const auto& d : dirs)
-        for (auto it = fs::recursive_directory_iterator(bumplab::path_from_utf8(d), fs::directory_options::skip_permission_denied, ec);
+        for (auto it = fs::recursive_directory_iterator(
+                 bumplab::path_from_utf8(d), fs::directory_options::skip_permission_denied, ec);
              !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
             std::error_code e2;
-            if (fs::is_regular_file(it->symlink_status(e2))) largest = std::max(largest, (long long)it->file_size(e2));
+            if (fs::is_regular_file(it->symlink_status(e2)))
+                largest = std::max(largest, (long long)it->file_size(e2));
         }
     return largest;
 }
@@ -159,8 +175,9 @@ HANDLE output_file() {
     wchar_t dir[MAX_PATH + 1], name[MAX_PATH + 1];
     if (!GetTempPathW(MAX_PATH + 1, dir) || !GetTempFileNameW(dir, L"bpl", 0, name)) return nullptr;
     SECURITY_ATTRIBUTES sa{sizeof sa, nullptr, TRUE};
-    HANDLE f = CreateFileW(name, GENERIC_READ | GENERIC_WRITE, FILE_SHARE_READ | FILE_SHARE_WRITE | FILE_SHARE_DELETE, &sa,
-                           CREATE_ALWAYS, FILE_ATTRIBUTE_TEMPORARY | FILE_FLAG_DELETE_ON_CLOSE, nullptr);
+    HANDLE f = CreateFileW(
+        name, GENERIC_READ | GENERIC_WRITE, FILE_SHARE_READ | FILE_SHARE_WRITE | FILE_SHARE_DELETE,
+        &sa, CREATE_ALWAYS, FILE_ATTRIBUTE_TEMPORARY | FILE_FLAG_DELETE_ON_CLOSE, nullptr);
     return f == INVALID_HANDLE_VALUE ? nullptr : f;
 }
 
@@ -178,8 +195,8 @@ std::string read_head_tail_handle(HANDLE f, std::size_t keep) {
     };
     const std::uint64_t total = std::uint64_t(size.QuadPart), half = keep / 2;
     if (total <= keep) return read_at(0, std::size_t(total));
-    return read_at(0, half) + "\n[... " + std::to_string(total - 2 * half) + " bytes elided ...]\n" +
-           read_at(total - half, half);
+    return read_at(0, half) + "\n[... " + std::to_string(total - 2 * half) +
+           " bytes elided ...]\n" + read_at(total - half, half);
 }
 
 struct Started {
@@ -199,7 +216,8 @@ Started start(const Process& p, HANDLE in, HANDLE out) {
     auto* attrs = reinterpret_cast<LPPROC_THREAD_ATTRIBUTE_LIST>(storage.data());
     HANDLE inherit[2] = {in, out};
     if (!InitializeProcThreadAttributeList(attrs, 1, 0, &size) ||
-        !UpdateProcThreadAttribute(attrs, 0, PROC_THREAD_ATTRIBUTE_HANDLE_LIST, inherit, sizeof inherit, nullptr, nullptr)) {
+        !UpdateProcThreadAttribute(attrs, 0, PROC_THREAD_ATTRIBUTE_HANDLE_LIST, inherit,
+                                   sizeof inherit, nullptr, nullptr)) {
         s.why_not = last_error("InitializeProcThreadAttributeList");
         return s;
     }
@@ -210,16 +228,17 @@ Started start(const Process& p, HANDLE in, HANDLE out) {
     si.StartupInfo.hStdOutput = si.StartupInfo.hStdError = out;
     si.lpAttributeList = attrs;
     const std::wstring exe = wide(p.argv.at(0)), dir = wide(p.dir);
-    const DWORD flags = CREATE_SUSPENDED | CREATE_UNICODE_ENVIRONMENT | CREATE_NEW_PROCESS_GROUP | CREATE_NO_WINDOW |
-                        EXTENDED_STARTUPINFO_PRESENT | CREATE_BREAKAWAY_FROM_JOB;
+    const DWORD flags = CREATE_SUSPENDED | CREATE_UNICODE_ENVIRONMENT | CREATE_NEW_PROCESS_GROUP |
+                        CREATE_NO_WINDOW | EXTENDED_STARTUPINFO_PRESENT | CREATE_BREAKAWAY_FROM_JOB;
     // The program is named outright (lpApplicationName): no search of PATH, no shell, no
     // ".exe" guessed onto a name the child chose.
     if (!CreateProcessW(exe.c_str(), command.data(), nullptr, nullptr, TRUE, flags, env.data(),
                         dir.empty() ? nullptr : dir.c_str(), &si.StartupInfo, &s.pi) &&
         // A grader that runs in a job of its own which forbids breaking away (some consoles'):
         // the child's job is then nested in it, which Windows 8 and later allow.
-        !CreateProcessW(exe.c_str(), command.data(), nullptr, nullptr, TRUE, flags & ~CREATE_BREAKAWAY_FROM_JOB,
-                        env.data(), dir.empty() ? nullptr : dir.c_str(), &si.StartupInfo, &s.pi))
+        !CreateProcessW(exe.c_str(), command.data(), nullptr, nullptr, TRUE,
+                        flags & ~CREATE_BREAKAWAY_FROM_JOB, env.data(),
+                        dir.empty() ? nullptr : dir.c_str(), &si.StartupInfo, &s.pi))
         s.why_not = last_error(("CreateProcessW of " + p.argv.at(0)).c_str());
     DeleteProcThreadAttributeList(attrs);
     return s;
@@ -234,10 +253,13 @@ Ended run_process(const Process& p) {
     const Limits& lim = *p.limits;
     Handle log(output_file());
     SECURITY_ATTRIBUTES sa{sizeof sa, nullptr, TRUE};
-    Handle in(CreateFileW(L"NUL", GENERIC_READ, FILE_SHARE_READ | FILE_SHARE_WRITE, &sa, OPEN_EXISTING, 0, nullptr));
+    Handle in(CreateFileW(L"NUL", GENERIC_READ, FILE_SHARE_READ | FILE_SHARE_WRITE, &sa,
+                          OPEN_EXISTING, 0, nullptr));
     Handle job(make_job(lim));
     if (!log.h || !in.h || !job.h) {
-        end.why_not = last_error(!log.h ? "a temporary file for the output" : !in.h ? "opening NUL" : "CreateJobObjectW");
+        end.why_not = last_error(!log.h  ? "a temporary file for the output"
+                                 : !in.h ? "opening NUL"
+                                         : "CreateJobObjectW");
         return end;
     }
     const auto begin = std::chrono::steady_clock::now();
@@ -259,43 +281,58 @@ Ended run_process(const Process& p) {
     double last_progress_at = 0;
     for (int tick = 1;; ++tick) {
         if (WaitForSingleObject(process.h, 5) == WAIT_OBJECT_0) break;
-        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+        const double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
         if (p.progress && tick % 2 == 0) {
             const long now = p.progress();
-            if (now != last_progress) last_progress = now, last_progress_at = elapsed;
-            else if (elapsed - last_progress_at > lim.idle_seconds) end.idle_timeout = true;
+            if (now != last_progress)
+                last_progress = now, last_progress_at = elapsed;
+            else if (elapsed - last_progress_at > lim.idle_seconds)
+                end.idle_timeout = true;
         }
-        if (elapsed > lim.wall_seconds) end.wall_timeout = true;
-        else if (cpu_used(job.h, process.h, thread.h) > lim.cpu_seconds) end.cpu_timeout = true;
-        else if (memory_used(job.h, process.h) > lim.address_space_bytes) end.out_of_memory = true;
+        if (elapsed > lim.wall_seconds)
+            end.wall_timeout = true;
+        else if (cpu_used(job.h, process.h, thread.h) > lim.cpu_seconds)
+            end.cpu_timeout = true;
+        else if (memory_used(job.h, process.h) > lim.address_space_bytes)
+            end.out_of_memory = true;
         else if (tick % 20 == 0) {
             LARGE_INTEGER out_size{};
             GetFileSizeEx(log.h, &out_size);
-            if (largest_file(watched) > lim.file_size_bytes || out_size.QuadPart > lim.file_size_bytes) end.file_too_large = true;
-            else if (tree_bytes(watched) + (p.bytes_elsewhere ? p.bytes_elsewhere() : 0) > lim.disk_bytes) end.over_disk_quota = true;
+            if (largest_file(watched) > lim.file_size_bytes ||
+                out_size.QuadPart > lim.file_size_bytes)
+                end.file_too_large = true;
+            else if (tree_bytes(watched) + (p.bytes_elsewhere ? p.bytes_elsewhere() : 0) >
+                     lim.disk_bytes)
+                end.over_disk_quota = true;
         }
-        if (end.wall_timeout || end.idle_timeout || end.cpu_timeout || end.out_of_memory || end.file_too_large ||
-            end.over_disk_quota) {
+        if (end.wall_timeout || end.idle_timeout || end.cpu_timeout || end.out_of_memory ||
+            end.file_too_large || end.over_disk_quota) {
             TerminateJobObject(job.h, 137);
             WaitForSingleObject(process.h, INFINITE);
             break;
         }
     }
     TerminateJobObject(job.h, 137);  // whatever the child left running in its job
-    const bool limited = end.wall_timeout || end.idle_timeout || end.cpu_timeout || end.out_of_memory ||
-                         end.file_too_large || end.over_disk_quota;
+    const bool limited = end.wall_timeout || end.idle_timeout || end.cpu_timeout ||
+                         end.out_of_memory || end.file_too_large || end.over_disk_quota;
     if (!limited) {  // once more now that it has ended, as on POSIX
         LARGE_INTEGER out_size{};
         GetFileSizeEx(log.h, &out_size);
-        if (largest_file(watched) > lim.file_size_bytes || out_size.QuadPart > lim.file_size_bytes) end.file_too_large = true;
-        else if (tree_bytes(watched) + (p.bytes_elsewhere ? p.bytes_elsewhere() : 0) > lim.disk_bytes) end.over_disk_quota = true;
+        if (largest_file(watched) > lim.file_size_bytes || out_size.QuadPart > lim.file_size_bytes)
+            end.file_too_large = true;
+        else if (tree_bytes(watched) + (p.bytes_elsewhere ? p.bytes_elsewhere() : 0) >
+                 lim.disk_bytes)
+            end.over_disk_quota = true;
     }
     DWORD code = 0;
     GetExitCodeProcess(process.h, &code);
     // Ended by Windows' own CPU limit (the job's time limit), before the look above saw it.
-    if (!limited && code != 0 && cpu_used(job.h, process.h, thread.h) >= lim.cpu_seconds) end.cpu_timeout = true;
+    if (!limited && code != 0 && cpu_used(job.h, process.h, thread.h) >= lim.cpu_seconds)
+        end.cpu_timeout = true;
     end.exit_code_windows = code;
-    end.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+    end.wall_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
     if (p.after) p.after();
     end.output = read_head_tail_handle(log.h, lim.output_keep_bytes);
     return end;
