@@ -16,6 +16,7 @@
 #include <sys/stat.h>
 
 #include "framework/error.hpp"
+#include "framework/platform.hpp"
 
 namespace fs = std::filesystem;
 
@@ -144,7 +145,7 @@ long long tree_bytes(const std::vector<std::string>& dirs) {
     long long total = 0;
     std::error_code ec;
     for (const auto& d : dirs)
-        for (auto it = fs::recursive_directory_iterator(d, fs::directory_options::skip_permission_denied, ec);
+        for (auto it = fs::recursive_directory_iterator(bumplab::path_from_utf8(d), fs::directory_options::skip_permission_denied, ec);
              !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
             std::error_code e2;
             const bool regular = fs::is_regular_file(it->symlink_status(e2));
@@ -177,10 +178,11 @@ View::View(fs::path folder, std::string inside) : folder_(std::move(folder)), in
 
 std::string View::at(const std::string& place) const {
     const bool jailed = !inside_.empty();
-    if (place.empty()) return jailed ? inside_ : folder_.string();
+    // UTF-8 (utf8_from_path): on Windows a path's own narrow string is not (platform.hpp).
+    if (place.empty()) return jailed ? inside_ : bumplab::utf8_from_path(folder_);
     for (const auto& [p, host] : writable_)
         if (!jailed && p == place) return host;
-    return ((jailed ? fs::path(inside_) : folder_) / place).string();
+    return bumplab::utf8_from_path((jailed ? fs::path(inside_) : folder_) / place);
 }
 
 std::string View::file(const std::string& place, const fs::path& source) {
@@ -238,7 +240,7 @@ std::string View::writable(const std::string& place, const fs::path& dir) {
     fs::create_directories(dir);
     // The mount point: nothing can be made inside the read-only bind of the folder later.
     if (!inside_.empty()) fs::create_directories(folder_ / place);
-    writable_.emplace_back(place, fs::absolute(dir).string());
+    writable_.emplace_back(place, bumplab::utf8_from_path(fs::absolute(dir)));
     return at(place);
 }
 

@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 #endif
 
+#include "framework/platform.hpp"
 #include "grader/isolation/process.hpp"
 
 namespace fs = std::filesystem;
@@ -72,12 +73,13 @@ public:
             const fs::path tmp = scratch_ / "tmp" / child.view->folder().filename();
             std::error_code ec;
             fs::create_directories(tmp, ec);
-            env.insert(env.begin(), {"TMPDIR=" + tmp.string(), "HOME=" + tmp.string()});
+            const std::string own = bumplab::utf8_from_path(tmp);  // UTF-8 on Windows too
+            env.insert(env.begin(), {"TMPDIR=" + own, "HOME=" + own});
 #ifdef _WIN32
-            env.insert(env.begin(), {"TEMP=" + tmp.string(), "TMP=" + tmp.string()});
+            env.insert(env.begin(), {"TEMP=" + own, "TMP=" + own});
 #endif
             for (const auto& [place, host] : child.view->writable_folders()) p.writable.push_back(host);
-            p.writable.push_back(tmp.string());
+            p.writable.push_back(own);
         }
         p.argv = child.argv;
         p.dir = child.workdir;

@@ -34,7 +34,7 @@ namespace iso = grader::isolation;
 
 namespace {
 
-std::string self;  // this executable, absolute
+fs::path self;  // this executable, absolute (a path: its narrow string is not UTF-8 on Windows)
 
 int child(const std::string& what, int argc, char** argv) {
 #ifdef _WIN32
@@ -101,14 +101,17 @@ struct Folder {
     std::string path;
     Folder() {
         static int made = 0;
+        // A space and non-ASCII letters: a student's temporary folder may have both (Windows
+        // names it after the user).
         const fs::path t = fs::temp_directory_path() /
-                           ("bumplab-isolation-test-" + std::to_string(bumplab::process_id()) + "-" + std::to_string(++made));
+                           bumplab::path_from_utf8("bumplab-isolation-test Grüße-" + std::to_string(bumplab::process_id()) + "-" +
+                                                   std::to_string(++made));
         fs::remove_all(t);
         REQUIRE(fs::create_directory(t));
 #ifndef _WIN32
         chmod(t.c_str(), 0711);
 #endif
-        path = t.string();
+        path = bumplab::utf8_from_path(t);
     }
     ~Folder() {
         std::error_code ec;
@@ -130,21 +133,21 @@ struct Run {
     std::unique_ptr<iso::View> view;
     std::string exe, out;
     explicit Run(const std::string& choice) : sandbox(iso::make_sandbox({choice})) {
-        sandbox->scratch_made(scratch.path);
-        view = sandbox->view(fs::path(scratch.path) / "views" / "one");
+        sandbox->scratch_made(bumplab::path_from_utf8(scratch.path));
+        view = sandbox->view(bumplab::path_from_utf8(scratch.path) / "views" / "one");
         // A copy of this executable that a child's uid may run (the build may be closed to it).
 #ifdef _WIN32
         const std::string name = "child.exe";  // CreateProcessW adds no extension
 #else
         const std::string name = "child";
 #endif
-        const fs::path copy = fs::path(scratch.path) / name;
+        const fs::path copy = bumplab::path_from_utf8(scratch.path) / name;
         fs::copy_file(self, copy);
 #ifndef _WIN32
         chmod(copy.c_str(), 0755);
 #endif
         exe = view->file("bin/" + name, copy);
-        out = view->writable("run", fs::path(scratch.path) / "run");
+        out = view->writable("run", bumplab::path_from_utf8(scratch.path) / "run");
     }
     iso::RunResult operator()(const std::vector<std::string>& args, const iso::Limits& lim = {}) {
         std::vector<std::string> argv = {exe, "--child"};
@@ -219,12 +222,12 @@ TEST_CASE("every sandbox: a view's files at their places, its folder writable; t
     for (const std::string& choice : choices()) {
         CAPTURE(choice);
         Run run(choice);
-        const std::string given = (fs::path(run.scratch.path) / "given.txt").string();
+        const fs::path given = bumplab::path_from_utf8(run.scratch.path) / "given.txt";
         std::ofstream(given) << "the task's input\n";
         const std::string in = run.view->file("in/given.txt", given);
         const iso::RunResult r = run({"read-write", in, run.out + "/answer.txt"});
         REQUIRE_MESSAGE(r.verdict == iso::Verdict::ok, iso::describe(r, {}) << ": " << r.output);
-        std::ifstream answer(fs::path(run.scratch.path) / "run" / "answer.txt");
+        std::ifstream answer(bumplab::path_from_utf8(run.scratch.path) / "run" / "answer.txt");
         std::string line;
         std::getline(answer, line);
         CHECK(line == "read: the task's input");
@@ -236,7 +239,8 @@ TEST_CASE("every sandbox: a view's files at their places, its folder writable; t
         CHECK(env.output.find("BUMPLAB_TEST=1\n") != std::string::npos);
         // A temporary folder of its own where /tmp is the machine's (every sandbox but the jail).
         if (run.sandbox->kind() != "bubblewrap")
-            CHECK(env.output.find("TMPDIR=" + (fs::path(run.scratch.path) / "tmp" / "").string()) != std::string::npos);
+            CHECK(env.output.find("TMPDIR=" + bumplab::utf8_from_path(bumplab::path_from_utf8(run.scratch.path) / "tmp" / "")) !=
+                  std::string::npos);
     }
 }
 
@@ -253,9 +257,9 @@ int main(int argc, char** argv) {
 #ifdef _WIN32
     wchar_t module[MAX_PATH];
     GetModuleFileNameW(nullptr, module, MAX_PATH);
-    self = fs::path(module).string();
+    self = fs::path(module);
 #else
-    self = fs::canonical("/proc/self/exe").string();
+    self = fs::canonical("/proc/self/exe");
 #endif
     if (argc >= 3 && std::strcmp(argv[1], "--child") == 0) return child(argv[2], argc, argv);
     doctest::Context context(argc, argv);
