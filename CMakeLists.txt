@@ -131,7 +131,9 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/tangents/CMakeLists.txt)
   add_subdirectory(tangents)
 endif()
 add_subdirectory(scenes)
-if(BUMPLAB_WITH_GRADER)
+# On Windows the grader's parts that build there so far (its runner of children and its
+# readers, with their tests: grader/CMakeLists.txt), not the grader itself.
+if(BUMPLAB_WITH_GRADER OR WIN32)
   add_subdirectory(grader)
 endif()
 include(cmake/SystemTests.cmake)
@@ -145,6 +147,9 @@ include(cmake/Sanitizers.cmake OPTIONAL)       # fuzzers and unit tests under AS
 if(EXISTS ${CMAKE_SOURCE_DIR}/tools/windows/test_tools.py)
   add_test(NAME "portable: the Windows and macOS checks' judges, scripts and presets"
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tools/windows/test_tools.py ${CMAKE_SOURCE_DIR})
+  # Each handout's "On your system" section is docs/systems.md's, with the lab's number.
+  add_test(NAME "handouts: each says per system what to install and type (docs/systems.md)"
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tools/handout_systems.py ${CMAKE_SOURCE_DIR})
   # OpenGL 4.1 core, macOS's ceiling, in every file of the student's part (framework/gl.hpp),
   # against the OpenGL registry that python3-glad (the loader's generator) ships.
   find_file(BUMPLAB_GL_XML gl.xml PATHS /usr/lib/python3/dist-packages/glad/files NO_DEFAULT_PATH)

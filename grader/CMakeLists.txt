@@ -1,6 +1,50 @@
 # The grader: the probe library every lab's probe links, and the grader executable.
 find_package(nlohmann_json 3 REQUIRED)
 
+# Isolation (isolation/isolation.hpp): how the grader runs a child it does not trust, in one
+# library; the rest of the grader knows only its API. The direct sandbox everywhere, the Linux
+# sandbox where BUMPLAB_LINUX_SANDBOX is on.
+# run_process() is posix_process.cpp's, or windows_process.cpp's (a Job Object) on Windows.
+set(isolation_sources isolation/common.cpp isolation/direct.cpp)
+if(WIN32)
+  list(APPEND isolation_sources isolation/windows_process.cpp)
+else()
+  list(APPEND isolation_sources isolation/posix_process.cpp)
+endif()
+if(BUMPLAB_LINUX_SANDBOX)
+  list(APPEND isolation_sources isolation/linux_sandbox.cpp isolation/linux_process.cpp isolation/linux_view.cpp)
+endif()
+add_library(bumplab_isolation STATIC ${isolation_sources})
+target_link_libraries(bumplab_isolation PUBLIC bumplab_core)
+target_include_directories(bumplab_isolation PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_options(bumplab_isolation PRIVATE -Wall -Wextra)
+if(BUMPLAB_LINUX_SANDBOX)
+  target_compile_definitions(bumplab_isolation PRIVATE BUMPLAB_LINUX_SANDBOX)
+endif()
+
+# The readers of what children leave (untrusted.hpp): the rules in untrusted.cpp, the system's
+# calls in untrusted_posix.cpp or untrusted_windows.cpp (untrusted_os.hpp).
+if(WIN32)
+  set(untrusted_sources untrusted.cpp untrusted_windows.cpp)
+else()
+  set(untrusted_sources untrusted.cpp untrusted_posix.cpp)
+endif()
+# The parts above on every system, with their tests beside them (run under Wine by
+# tools/windows-check): the runner of children and the readers of what they leave.
+find_package(doctest REQUIRED)
+add_executable(grader_isolation_test isolation/isolation_test.cpp)
+target_link_libraries(grader_isolation_test PRIVATE doctest::doctest bumplab_isolation)
+add_test(NAME "grader isolation: every sandbox gives the same verdicts" COMMAND grader_isolation_test)
+add_executable(grader_untrusted_os_test untrusted_os_test.cpp ${untrusted_sources})
+target_link_libraries(grader_untrusted_os_test PRIVATE doctest::doctest bumplab_core nlohmann_json::nlohmann_json)
+target_include_directories(grader_untrusted_os_test PRIVATE ${CMAKE_SOURCE_DIR})
+add_test(NAME "grader reads what children leave, on every system" COMMAND grader_untrusted_os_test)
+# Windows and macOS: so far only these (docs/platforms.md: what the self-check still needs there).
+if(NOT BUMPLAB_WITH_GRADER)
+  return()
+endif()
+
+
 # probe_main.cpp (compiled into each liblabNN_probe.so, cmake/AddLab.cmake) holds
 # bumplab_probe_main(), which every liblabNN_probe.so exports and the
 # probe's main() (probe_launcher.cpp, in cmake/AddLab.cmake) calls once its system call filter
@@ -23,22 +67,7 @@ target_link_libraries(bumplab_probe PUBLIC bumplab_gl nlohmann_json::nlohmann_js
 target_include_directories(bumplab_probe PUBLIC ${CMAKE_SOURCE_DIR})
 set_target_properties(bumplab_probe PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-# Isolation (isolation/isolation.hpp): how the grader runs a child it does not trust, in one
-# library; the rest of the grader knows only its API. The direct sandbox everywhere, the Linux
-# sandbox where BUMPLAB_LINUX_SANDBOX is on.
-set(isolation_sources isolation/common.cpp isolation/direct.cpp)
-if(BUMPLAB_LINUX_SANDBOX)
-  list(APPEND isolation_sources isolation/linux_sandbox.cpp isolation/linux_process.cpp isolation/linux_view.cpp)
-endif()
-add_library(bumplab_isolation STATIC ${isolation_sources})
-target_link_libraries(bumplab_isolation PUBLIC bumplab_core)
-target_include_directories(bumplab_isolation PUBLIC ${CMAKE_SOURCE_DIR})
-target_compile_options(bumplab_isolation PRIVATE -Wall -Wextra)
-if(BUMPLAB_LINUX_SANDBOX)
-  target_compile_definitions(bumplab_isolation PRIVATE BUMPLAB_LINUX_SANDBOX)
-endif()
-
-add_executable(bumplab_grader grader_main.cpp grading_config.cpp grading_settings.cpp rubric_schema.cpp grading_stage.cpp grading_plan.cpp grading_probes.cpp grading_score.cpp grading_reference.cpp grading_grade.cpp outputs.cpp untrusted.cpp metrics.cpp metrics_geometry.cpp metrics_tangents.cpp report.cpp attribution.cpp given_code.cpp)
+add_executable(bumplab_grader grader_main.cpp grading_config.cpp grading_settings.cpp rubric_schema.cpp grading_stage.cpp grading_plan.cpp grading_probes.cpp grading_score.cpp grading_reference.cpp grading_grade.cpp outputs.cpp ${untrusted_sources} metrics.cpp metrics_geometry.cpp metrics_tangents.cpp report.cpp attribution.cpp given_code.cpp)
 target_link_libraries(bumplab_grader PRIVATE bumplab_isolation bumplab_core bumplab_meshio nlohmann_json::nlohmann_json PkgConfig::STB)
 target_compile_options(bumplab_grader PRIVATE -Wall -Wextra)
 
@@ -48,11 +77,6 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set(have_grader_tests ON)
 endif()
 if(have_grader_tests)
-  find_package(doctest REQUIRED)
-  # The isolation module's API, for every sandbox this build has (isolation/isolation_test.cpp).
-  add_executable(grader_isolation_test isolation/isolation_test.cpp)
-  target_link_libraries(grader_isolation_test PRIVATE doctest::doctest bumplab_isolation)
-  add_test(NAME "grader isolation: every sandbox gives the same verdicts" COMMAND grader_isolation_test)
   # The grader's steps, each with its unit tests beside it: plan, score (grading_*_test.cpp).
   add_executable(grader_plan_test grading_plan_test.cpp grading_plan.cpp grading_config.cpp rubric_schema.cpp)
   target_link_libraries(grader_plan_test PRIVATE doctest::doctest bumplab_core nlohmann_json::nlohmann_json)
@@ -62,7 +86,7 @@ if(have_grader_tests)
   target_link_libraries(grader_score_test PRIVATE doctest::doctest bumplab_core nlohmann_json::nlohmann_json)
   target_include_directories(grader_score_test PRIVATE ${CMAKE_SOURCE_DIR})
   add_test(NAME "grader score: verdicts, points, partial credit, baseline diagnostics" COMMAND grader_score_test)
-  add_executable(grader_given_code_test given_code_test.cpp given_code.cpp report.cpp untrusted.cpp)
+  add_executable(grader_given_code_test given_code_test.cpp given_code.cpp report.cpp ${untrusted_sources})
   target_link_libraries(grader_given_code_test PRIVATE doctest::doctest bumplab_core nlohmann_json::nlohmann_json)
   target_include_directories(grader_given_code_test PRIVATE ${CMAKE_SOURCE_DIR})
   target_compile_definitions(grader_given_code_test PRIVATE BUMPLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -80,12 +104,12 @@ if(have_grader_tests)
   target_link_libraries(grader_metrics_test PRIVATE doctest::doctest bumplab_core nlohmann_json::nlohmann_json)
   target_include_directories(grader_metrics_test PRIVATE ${CMAKE_SOURCE_DIR})
   add_test(NAME "grader image metric: the same picture's shortcut" COMMAND grader_metrics_test)
-  add_executable(grader_untrusted_test tests/untrusted_test.cpp untrusted.cpp outputs.cpp)
+  add_executable(grader_untrusted_test tests/untrusted_test.cpp ${untrusted_sources} outputs.cpp)
   target_link_libraries(grader_untrusted_test PRIVATE doctest::doctest bumplab_core bumplab_meshio
                         nlohmann_json::nlohmann_json PkgConfig::STB)
   target_include_directories(grader_untrusted_test PRIVATE ${CMAKE_SOURCE_DIR})
   add_test(NAME "grader reads what children leave as hostile data" COMMAND grader_untrusted_test)
-  add_executable(grader_attribution_test tests/attribution_test.cpp attribution.cpp report.cpp untrusted.cpp)
+  add_executable(grader_attribution_test tests/attribution_test.cpp attribution.cpp report.cpp ${untrusted_sources})
   target_link_libraries(grader_attribution_test PRIVATE doctest::doctest bumplab_core nlohmann_json::nlohmann_json)
   target_include_directories(grader_attribution_test PRIVATE ${CMAKE_SOURCE_DIR})
   add_test(NAME "grader attribution: a later task's failure names the earlier task that fails" COMMAND grader_attribution_test)
