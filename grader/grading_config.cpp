@@ -76,6 +76,22 @@ std::string slug(const std::string& name) {
     return out;
 }
 
+// What is wrong with a case's student_files, or "": the submission's shaders among the
+// reference's only in a run of the reference's code (the submission's code must never run
+// beside a solution's file), and only files read at run time, never sources (the reference's
+// library is compiled from its own).
+static std::string student_files_fault(const json& t, const json& c, const LabInfo& lab) {
+    for (const auto& f : c.value("student_files", json::array())) {
+        if (t.value("run_with", "submission") != "reference")
+            return "case.student_files needs \"run_with\": \"reference\" (the submission's code must not run beside the reference's files)";
+        if (!f.is_string() || std::find(lab.files.begin(), lab.files.end(), f.get<std::string>()) == lab.files.end())
+            return "case.student_files: " + f.dump() + " is not one of lab " + lab.folder + "'s files";
+        if (const std::string ext = fs::path(f.get<std::string>()).extension().string(); ext == ".cpp" || ext == ".hpp")
+            return "case.student_files: " + f.dump() + " is a source file; only files read at run time (shaders) may be swapped";
+    }
+    return "";
+}
+
 std::vector<RubricTest> load_rubric(const Config& cfg, const LabInfo& lab) {
     const fs::path path = fs::path(cfg.rubric_dir) / (lab.folder + ".json");
     if (!fs::exists(path)) return {};
@@ -122,17 +138,7 @@ std::vector<RubricTest> load_rubric(const Config& cfg, const LabInfo& lab) {
             if (!from.is_object()) bad(at + " must be an object");
             check(from, schema::input_keys(), at, "an input");
         }
-        // The submission's shaders among the reference's: only in a run of the reference's code
-        // (the submission's code must never run beside a solution's file), and only files read
-        // at run time, never sources (the reference's library is compiled from its own).
-        for (const auto& f : c.value("student_files", json::array())) {
-            if (t.value("run_with", "submission") != "reference")
-                bad("case.student_files needs \"run_with\": \"reference\" (the submission's code must not run beside the reference's files)");
-            if (!f.is_string() || std::find(lab.files.begin(), lab.files.end(), f.get<std::string>()) == lab.files.end())
-                bad("case.student_files: " + f.dump() + " is not one of lab " + lab.folder + "'s files");
-            if (const std::string ext = fs::path(f.get<std::string>()).extension().string(); ext == ".cpp" || ext == ".hpp")
-                bad("case.student_files: " + f.dump() + " is a source file; only files read at run time (shaders) may be swapped");
-        }
+        if (const std::string f = student_files_fault(t, c, lab); !f.empty()) bad(f);
         const json& cmp = t["compare"];
         if (!cmp.contains("metric")) bad("compare.\"metric\" is missing");
         if (!cmp["metric"].is_string()) bad(std::string("compare.\"metric\" must be a string, not ") + cmp["metric"].type_name());
