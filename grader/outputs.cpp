@@ -75,9 +75,16 @@ bumplab::Mesh mesh_from_arrays(const std::string& name, const std::map<std::stri
     }
     const std::string bad = bumplab::validate_mesh(m, "the mesh");
     if (!bad.empty()) throw bumplab::Error(bad);
-    if (m.normals.size() != m.positions.size() || m.texcoords.size() != m.positions.size() ||
-        m.tangents.size() != m.positions.size() || m.indices.empty())
-        throw bumplab::Error("the mesh lacks normals, texture coordinates, tangents or triangles");
+    // What it lacks, by name: a list of every part a mesh needs would name parts that are there.
+    std::string lacks;
+    const auto lack = [&](bool missing, const char* what) {
+        if (missing) lacks += (lacks.empty() ? "" : ", ") + std::string(what);
+    };
+    lack(m.normals.size() != m.positions.size(), "a normal per vertex");
+    lack(m.texcoords.size() != m.positions.size(), "a texture coordinate per vertex");
+    lack(m.tangents.size() != m.positions.size(), "a tangent per vertex");
+    lack(m.indices.empty(), "triangles");
+    if (!lacks.empty()) throw bumplab::Error("the mesh lacks " + lacks);
     return m;
 }
 

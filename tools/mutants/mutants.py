@@ -386,8 +386,9 @@ def distinctive_words(quantities, lab):
     its L03.T3 "eye vector", so a text saying "eye vector" holds both, and "eye" names neither."""
     per_task = {}
     for r in quantities.get(lab, []):
-        if r["task"] != "unknown":
-            per_task.setdefault(r["task"], set()).update(w.lower() for w in r["words"])
+        for task in r["task"].split("/"):  # a line of two tasks' (lab 05's return vec4(T, w)): words of each
+            if task != "unknown":
+                per_task.setdefault(task, set()).update(w.lower() for w in r["words"])
     out = {}
     for task, words in per_task.items():
         others = set().union(*(v for t, v in per_task.items() if t != task)) if len(per_task) > 1 else set()
