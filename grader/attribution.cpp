@@ -34,8 +34,8 @@ std::string own_task(const std::string& test_name) {
 
 void attribute_upstream(std::vector<TestResult>& lab_results) {
     // The tasks that fail on their own: in the tasks' order, a task with a failing test of its
-    // own whose other tasks (earlier ones: lab 05's sums run its L05.T1) do not fail. So a
-    // failing L05.T2 test marks L05.T2 only while L05.T1's own tests pass.
+    // own that runs no later task's code and whose earlier tasks (lab 05's sums run its L05.T1)
+    // do not fail. So a failing L05.T2 test marks L05.T2 only while L05.T1's own tests pass.
     std::set<std::string> failing_alone;
     std::set<std::string> owns;
     for (const TestResult& t : lab_results)
@@ -45,6 +45,11 @@ void attribute_upstream(std::vector<TestResult>& lab_results) {
             if (own_task(t.name) != task || !failed_on_result(t)) continue;
             std::set<std::string> others = tasks_named(t.quantity);
             others.erase(task);
+            // A test that also runs a later task's code (lab 05's "L05.T3 tangents of the vase",
+            // L05.T1 to L05.T4) may fail for that task's mistake: it says nothing of this one.
+            bool later = false;
+            for (const std::string& o : others) later = later || o > task;
+            if (later) continue;
             bool upstream_fails = false;
             for (const std::string& o : others) upstream_fails = upstream_fails || failing_alone.count(o);
             if (!upstream_fails) failing_alone.insert(task);

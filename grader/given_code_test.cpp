@@ -36,7 +36,7 @@ std::string replaced(std::string s, const std::string& from, const std::string& 
 }  // namespace
 
 TEST_CASE("the student's functions may change; whitespace, comments and #lines are no change") {
-    std::string mine = replaced(kStub, "return vec3(0.0);", "return (c - 0.5) * 2.0;");
+    std::string mine = replaced(kStub, "return vec3(0.0);", "return c * 3.0;");
     mine = replaced(mine, "void main() {", "// my note\nvoid   main()\n{");
     mine = replaced(mine, "#version 330 core", "#version 330 core\n#define ANSWER 42");
     CHECK(grader::changed_given_functions(kStub, mine).empty());

@@ -291,7 +291,10 @@ TestResult LabGrading::grade_test(const RubricTest& t) {
     r.name = t.name, r.lab = lab.folder, r.max_score = t.points, r.visibility = t.visibility;
     r.quantity = t.quantity;
     const bool by_reference = t.run_with == "reference";
-    if (st.compile_error.count(lab.folder) && !by_reference) {
+    // A lab that does not compile is not graded, the reference's runs of its shaders included
+    // (student_files): one verdict for the whole lab's code.
+    const bool runs_theirs = !by_reference || t.spec.at("case").contains("student_files");
+    if (st.compile_error.count(lab.folder) && runs_theirs) {
         r.verdict = "compile error";
         r.log = grader::head_tail(st.compile_error.at(lab.folder), 6000);
         r.diagnostics.push_back("your code for this lab does not compile; fix the first error shown");

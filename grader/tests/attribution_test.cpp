@@ -97,3 +97,17 @@ TEST_CASE("a task whose test runs an earlier task fails on its own when the earl
     CHECK(r[1].diagnostics[0].find("your L05.T1 code fails its own test too") == 0);
     CHECK(r[2].diagnostics[0].find("your L05.T1 code fails its own test too") == 0);
 }
+
+TEST_CASE("a test that also runs a later task fails for that task, not for its own (05-w-zero)") {
+    std::vector<grader::TestResult> r = {
+        test("L05.T3 Gram-Schmidt for given n, t, b", "the tangents of your vertex_tangent (L05.T3)", true),
+        test("L05.T4 handedness for given n, t, b", "the handedness w of your vertex_tangent (L05.T3, L05.T4)", false),
+        test("L05.T3 tangents of the vase", "the tangents of your compute_tangents (L05.T1 to L05.T4)", false),
+    };
+    grader::attribute_upstream(r);
+    // L05.T4's own test keeps its cause: L05.T3 does not fail on its own, though a test named
+    // L05.T3 fails (it runs L05.T4's code too).
+    CHECK(r[1].diagnostics == std::vector<std::string>{"not orthogonal to N: Gram-Schmidt missing"});
+    REQUIRE(r[2].diagnostics.size() == 1);
+    CHECK(r[2].diagnostics[0].find("your L05.T4 code fails its own test too") == 0);
+}
