@@ -14,6 +14,14 @@ struct Function {
     bool todo = false;
 };
 
+// The index of the quote that closes the string or character literal opened at s[i].
+std::size_t literal_end(const std::string& s, std::size_t i) {
+    const char q = s[i];
+    for (++i; i < s.size() && s[i] != q; ++i)
+        if (s[i] == '\\') ++i;
+    return i;
+}
+
 // The text with comments and preprocessor lines blanked (newlines kept: the positions are the
 // text's) and string and character literals kept.
 std::string without_comments(const std::string& s) {
@@ -31,9 +39,7 @@ std::string without_comments(const std::string& s) {
         }
         if (!std::isspace((unsigned char)s[i])) line_start = false;
         if (s[i] == '"' || s[i] == '\'') {  // a literal: skipped whole
-            const char q = s[i];
-            for (++i; i < s.size() && s[i] != q; ++i)
-                if (s[i] == '\\') ++i;
+            i = literal_end(s, i);
         } else if (s.compare(i, 2, "//") == 0) {
             for (; i < s.size() && s[i] != '\n'; ++i) out[i] = ' ';
         } else if (s.compare(i, 2, "/*") == 0) {
@@ -99,9 +105,7 @@ std::vector<Function> functions_of(const std::string& raw) {
         std::size_t end = i, depth = 0;
         for (; end < s.size(); ++end) {
             if (s[end] == '"' || s[end] == '\'') {
-                const char q = s[end];
-                for (++end; end < s.size() && s[end] != q; ++end)
-                    if (s[end] == '\\') ++end;
+                end = literal_end(s, end);
             } else if (s[end] == '{') {
                 ++depth;
             } else if (s[end] == '}' && --depth == 0) {

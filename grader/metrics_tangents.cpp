@@ -153,8 +153,20 @@ std::string tangent_measurement(const TangentSettings& s, const TangentCounts& c
     return m;
 }
 
+// A finding of the counts: what was seen goes on a measurement line ("found: ..."), its cause
+// alone is the likely mistake (compare.causes gives it in the test's own task's words); a
+// finding with no cause to name is a likely mistake itself.
+void finding(const nlohmann::json& spec, Comparison& out, const std::string& seen, const std::string& key) {
+    const std::string why = key.empty() ? "" : cause(spec, key);
+    if (why.empty()) {
+        out.diagnostics.push_back(seen);
+        return;
+    }
+    out.metrics.push_back("found: " + seen);
+    out.diagnostics.push_back(why);
+}
+
 // Not orthogonal to N: Gram-Schmidt missing, unless the normals themselves are not the reference's.
-void finding(const nlohmann::json& spec, Comparison& out, const std::string& seen, const std::string& key);
 void orthogonality_finding(const nlohmann::json& spec, const TangentSettings& s, const TangentCounts& c, Comparison& out) {
     const double fn = double(s.n);
     std::size_t normals_differ = 0;
@@ -167,19 +179,6 @@ void orthogonality_finding(const nlohmann::json& spec, const TangentSettings& s,
     else
         finding(spec, out, "not orthogonal to N on " + percent(c.not_orth / fn) + " of " + s.what + " (largest |T.N| " +
                                num(c.worst_dot, 3) + ")", "not_orthogonal");
-}
-
-// A finding of the counts: what was seen goes on a measurement line ("found: ..."), its cause
-// alone is the likely mistake (compare.causes gives it in the test's own task's words); a
-// finding with no cause to name is a likely mistake itself.
-void finding(const nlohmann::json& spec, Comparison& out, const std::string& seen, const std::string& key) {
-    const std::string why = key.empty() ? "" : cause(spec, key);
-    if (why.empty()) {
-        out.diagnostics.push_back(seen);
-        return;
-    }
-    out.metrics.push_back("found: " + seen);
-    out.diagnostics.push_back(why);
 }
 
 // The likely mistakes the counts show. False when the stub is still in place (nothing else said).
