@@ -30,16 +30,25 @@
 #include <csignal>
 #include <cstring>
 #include <sys/stat.h>
-#include <sys/statvfs.h>
 #include <thread>
 #include <fcntl.h>
+#ifdef _WIN32
+#include <io.h>
+#ifndef NOMINMAX
+#define NOMINMAX  // std::min and std::max, not windows.h's macros
+#endif
+#include <windows.h>
+#else
 #include <sys/file.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
+#endif
 
 #include <nlohmann/json.hpp>
 
 #include "framework/error.hpp"
 #include "framework/image.hpp"
+#include "framework/platform.hpp"
 #include "grader/metrics.hpp"
 #include "grader/outputs.hpp"
 #include "grader/grading_plan.hpp"
@@ -173,6 +182,8 @@ bool self_checkable(const RubricTest& t);
 
 struct Stage {
     std::map<std::string, std::string> compile_error;  // lab folder -> message
+    // lab folder -> the stub's given functions the submission changed ("main() in normalize.frag")
+    std::map<std::string, std::vector<std::string>> given_changed;
     std::vector<std::string> ignored;
     std::size_t taken = 0;  // files taken from the submission (0: an empty submission)
 };
@@ -186,7 +197,7 @@ fs::path find_labs_root(const fs::path& submission);
 // The headers a lab's compile may include, relative to source_dir: the lab's header
 // (scenes/NN-topic/labNN.hpp), those of the labs it uses and the precompiled header's
 // (grader/student_pch.hpp), and what they include, found as the compiler would; nothing else
-// of the repository. reference/tangents.hpp and mikktspace.hpp (the reference's generators,
+// of the repository. tangents/tangents.hpp and mikktspace.hpp (the reference's generators,
 // which the student kit leaves out) are not among them: no lab header includes them.
 std::vector<std::string> compile_headers(const Config& cfg, const LabInfo& lab);
 
@@ -219,6 +230,9 @@ struct ProbeJob {
     fs::path dir;
     std::vector<std::string> extra_env;
     bool untrusted = false;  // the submission's code runs in it (not the reference's)
+    // Run-time files of the lab (name -> host path) in place of lab_dir's: a case's
+    // "student_files", the submission's shaders in a run of the reference's code.
+    std::map<std::string, std::string> lab_files;
 };
 
 grader::Limits probe_limits(const Work& w, const ProbeJob& job);

@@ -1,5 +1,6 @@
 #include "grader/grading.hpp"
 #include "grader/attribution.hpp"
+#include "grader/given_code.hpp"
 #include "grader/grading_reference.hpp"
 #include "grader/grading_score.hpp"
 
@@ -49,7 +50,7 @@ namespace {
 // the report. The plan (run folders, views, waves, batches) is grading_plan.hpp's.
 class LabGrading {
 public:
-    LabGrading(Work& w, const Options& opt, const Stage& st, Reference& ref, std::mutex& mutex, const LabInfo& lab,
+    LabGrading(Work& w, const Options& opt, const Stage& st, ReferenceRuns& ref, std::mutex& mutex, const LabInfo& lab,
                int jobs, const fs::path& out)
         : w(w), cfg(w.cfg), opt(opt), st(st), ref(ref), mutex(mutex), lab(lab), jobs(jobs), work(w.root), out(out) {}
 
@@ -60,7 +61,7 @@ private:
     const Config& cfg;
     const Options& opt;
     const Stage& st;
-    Reference& ref;
+    ReferenceRuns& ref;
     std::mutex& mutex;  // guards the maps of finished runs below (shared by the labs graded side by side)
     const LabInfo& lab;
     const int jobs;
@@ -186,7 +187,11 @@ std::optional<LabGrading::Inputs> LabGrading::compare_with_references(const Rubr
 // the test is graded: the files are compared once (by test, under `mutex`).
 std::optional<LabGrading::Inputs> LabGrading::data_is_the_references(const RubricTest& t, const Inputs& inputs) {
     // Not for the shipped data: it holds each test's run on the reference's own data only.
-    if (t.run_with != "reference" || inputs.empty() || !ref.shipped.empty()) return std::nullopt;
+    // Nor for a case that runs some of the submission's files (student_files): not the
+    // reference's run, whatever its data.
+    if (t.run_with != "reference" || inputs.empty() || !ref.shipped.empty() ||
+        t.spec.at("case").contains("student_files"))
+        return std::nullopt;
     {
         std::lock_guard<std::mutex> lock(mutex);
         if (const auto it = compared.find(t.name); it != compared.end()) return it->second;
@@ -203,9 +208,13 @@ ProbeJob LabGrading::job_in(const RubricTest& t, const json& case_spec, const st
     const fs::path dir = work / "runs" / lab.folder / folder;
     // The reference's code on the submission's data runs with the submission's
     // protections (a uid of its own, the untrusted view): that data is the student's.
-    if (t.run_with == "reference")
-        return ProbeJob{&lab, case_spec, cfg.source_dir + "/solutions/" + lab.folder, {cfg.solution_lib_dir}, inputs, dir, {}, true};
-    return ProbeJob{&lab, case_spec, (work / "labs" / lab.folder).string(), student_libs, inputs, dir, {}, true};
+    if (t.run_with == "reference") {
+        ProbeJob job{&lab, case_spec, cfg.source_dir + "/solutions/" + lab.folder, {cfg.solution_lib_dir}, inputs, dir, {}, true, {}};
+        for (const auto& f : case_spec.value("student_files", json::array()))  // the submission's shaders
+            job.lab_files[f.get<std::string>()] = (work / "labs" / lab.folder / f.get<std::string>()).string();
+        return job;
+    }
+    return ProbeJob{&lab, case_spec, (work / "labs" / lab.folder).string(), student_libs, inputs, dir, {}, true, {}};
 }
 
 // The run a test's case is made in first: its group's, or its own.
@@ -284,7 +293,10 @@ TestResult LabGrading::grade_test(const RubricTest& t) {
     r.name = t.name, r.lab = lab.folder, r.max_score = t.points, r.visibility = t.visibility;
     r.quantity = t.quantity;
     const bool by_reference = t.run_with == "reference";
-    if (st.compile_error.count(lab.folder) && !by_reference) {
+    // A lab that does not compile is not graded, the reference's runs of its shaders included
+    // (student_files): one verdict for the whole lab's code.
+    const bool runs_theirs = !by_reference || t.spec.at("case").contains("student_files");
+    if (st.compile_error.count(lab.folder) && runs_theirs) {
         r.verdict = "compile error";
         r.log = grader::head_tail(st.compile_error.at(lab.folder), 6000);
         r.diagnostics.push_back("your code for this lab does not compile; fix the first error shown");
@@ -463,6 +475,9 @@ std::vector<TestResult> LabGrading::grade() {
     add_baseline_diagnostics(tests, results, output_of(student_runs), output_of(reference_runs));
     // A test that runs an earlier task's failing code says so (grader/attribution.hpp).
     grader::attribute_upstream(results);
+    // Given code changed comes before any task's mistake (grader/given_code.hpp).
+    if (const auto it = st.given_changed.find(lab.folder); it != st.given_changed.end())
+        grader::attribute_given_code(results, it->second, lab.folder);
     if (unkept == 0) store_results(w, key, results, out);
     return results;
 }
@@ -492,7 +507,7 @@ grader::Report grade(Work& w, const Options& opt) {
         std::cerr << "bumplab_grader: " << fs::path(opt.submission).string() << ": " << note << "\n";
     }
     // BUMPLAB_REFERENCE_CACHE: another cache folder (./bumplab bench times a cold one).
-    Reference ref{w, opt.shipped_reference,
+    ReferenceRuns ref{w, opt.shipped_reference,
                   !w.settings.reference_cache.empty() ? fs::path(w.settings.reference_cache)
                                                       : fs::path(cfg.build_dir) / "grader" / "reference-cache"};
     report.notes.push_back(w.sandbox.note());  // which sandbox: bubblewrap, limits only, or none

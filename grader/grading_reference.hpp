@@ -1,8 +1,8 @@
-// The reference's outputs of a lab's tests (grader/grading_reference.cpp): the shipped data of
+// The reference runs of a lab's tests (grader/grading_reference.cpp): the shipped data of
 // the self-check (grader/reference/, written by make_reference), or the reference cache
 // (computed from solutions/, by a hash of what makes them), shared by graders side by side.
 //
-//   grader::Reference ref{work, "", build / "grader" / "reference-cache"};
+//   grader::ReferenceRuns ref{work, "", build / "grader" / "reference-cache"};
 //   const grader::ProbeRun r = ref.get(lab, test, {});   // cached, or run now and cached
 #pragma once
 #include "grader/grading.hpp"
@@ -21,11 +21,11 @@ std::string shipped_folder(const json& index, const LabInfo& lab, const RubricTe
 // The reference outputs of one test: from the shipped data (check), or computed from
 // solutions/ and cached by a hash of the solution files, the probe and its scenes' files, the
 // case and the renderer.
-// Removes the cache's unfinished entries (DIR.tmp.PID, grader/grading.hpp's Reference::job)
+// Removes the cache's unfinished entries (DIR.tmp.PID, grader/grading.hpp's ReferenceRuns::job)
 // left by a grader that was killed: those whose process is gone.
 void sweep_unfinished(const fs::path& cache);
 
-struct Reference {
+struct ReferenceRuns {
     Work& w;
     fs::path shipped;  // non-empty: use grader/reference data only
     fs::path cache;
@@ -50,8 +50,8 @@ struct Reference {
     // The run that makes the entry DIR: in a private folder, renamed into place.
     ProbeJob job_in(const LabInfo& lab, const RubricTest& t, const std::map<std::string, std::string>& inputs,
                     const fs::path& dir) const {
-        const fs::path tmp = dir.string() + ".tmp." + std::to_string(::getpid());
-        return ProbeJob{&lab, t.spec.at("case"), cfg.source_dir + "/solutions/" + lab.folder, {cfg.solution_lib_dir}, inputs, tmp, {}};
+        const fs::path tmp = dir.string() + ".tmp." + std::to_string(bumplab::process_id());
+        return ProbeJob{&lab, t.spec.at("case"), cfg.source_dir + "/solutions/" + lab.folder, {cfg.solution_lib_dir}, inputs, tmp, {}, false, {}};
     }
 
     // Graders side by side (a class graded two at a time, ctest -j) often lack the same entry
@@ -69,7 +69,20 @@ struct Reference {
     };
     std::map<std::string, Claim> claims{};  // by the claimed run's folder (job().dir), this grading's
 
+    // On Windows the lock is LockFileEx's on the file's first byte (also dropped by the system
+    // with the handle, when the file is closed or the grader dies).
     static int lock_entry(const fs::path& dir, bool wait) {
+#ifdef _WIN32
+        const int fd = ::_wopen(bumplab::path_from_utf8(dir.string() + ".lock").c_str(), _O_RDWR | _O_CREAT | _O_NOINHERIT | _O_BINARY,
+                                _S_IREAD | _S_IWRITE);
+        if (fd < 0) return -1;
+        OVERLAPPED first{};
+        if (!LockFileEx(reinterpret_cast<HANDLE>(_get_osfhandle(fd)), LOCKFILE_EXCLUSIVE_LOCK | (wait ? 0 : LOCKFILE_FAIL_IMMEDIATELY),
+                        0, 1, 0, &first)) {
+            ::close(fd);
+            return -2;
+        }
+#else
         const int fd = ::open((dir.string() + ".lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
         if (fd < 0) return -1;  // no lock (a read-only cache folder): the entry is made anyway
         while (::flock(fd, wait ? LOCK_EX : LOCK_EX | LOCK_NB) != 0) {
@@ -77,6 +90,7 @@ struct Reference {
             ::close(fd);
             return -2;  // held by another grading
         }
+#endif
         return fd;
     }
 

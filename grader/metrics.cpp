@@ -16,6 +16,31 @@ using namespace metrics_detail;
 
 namespace {
 
+// Per group (e.g. per cube map face) of compare_vectors: which groups fail, and how.
+void vector_groups(const nlohmann::json& spec, const Output& groups, const std::vector<Vec>& s, const std::vector<Vec>& r,
+                   const std::vector<char>& ok, int dir, double cos_tol, Comparison& c) {
+    const std::size_t n = s.size();
+    const auto names = spec.value("group_names", std::vector<std::string>{});
+    std::map<int, std::vector<std::size_t>> members;
+    for (std::size_t i = 0; i < n; ++i) members[int(groups.data[i])].push_back(i);
+    for (const auto& [g, items] : members) {
+        std::size_t good = 0;
+        for (std::size_t i : items) good += ok[i];
+        const std::string gname = g >= 0 && g < int(names.size()) ? names[g] : "group " + std::to_string(g);
+        c.group_results.emplace_back(gname, good >= spec.value("pass_fraction", 1.0) * double(items.size()));
+        if (good >= 0.99 * items.size()) continue;
+        std::string d = gname + ": " + percent(double(good) / items.size()) + " within tolerance";
+        // Where (which group) is a measurement; a cause only where the group's vectors are
+        // the reference's rearranged.
+        bool cause = false;
+        if (dir >= 3) {
+            const auto [t, f] = best_rearrangement(s, r, items, cos_tol);
+            if (f > 0.9) d += "; it matches the reference as " + t.name() + ": that face's table row is wrong", cause = true;
+        }
+        (cause ? c.diagnostics : c.metrics).push_back(d);
+    }
+}
+
 Comparison compare_vectors(const nlohmann::json& spec, const Output& st, const Output& ref, const Output* groups) {
     Comparison c;
     const int comps = ref.components;
@@ -94,27 +119,7 @@ Comparison compare_vectors(const nlohmann::json& spec, const Output& st, const O
                                     t.name() + " on " + percent(f));
     }
     // Per group (e.g. per cube map face): which groups fail, and how.
-    if (groups && groups->count == n && groups->components == 1) {
-        const auto names = spec.value("group_names", std::vector<std::string>{});
-        std::map<int, std::vector<std::size_t>> members;
-        for (std::size_t i = 0; i < n; ++i) members[int(groups->data[i])].push_back(i);
-        for (const auto& [g, items] : members) {
-            std::size_t good = 0;
-            for (std::size_t i : items) good += ok[i];
-            const std::string gname = g >= 0 && g < int(names.size()) ? names[g] : "group " + std::to_string(g);
-            c.group_results.emplace_back(gname, good >= spec.value("pass_fraction", 1.0) * double(items.size()));
-            if (good >= 0.99 * items.size()) continue;
-            std::string d = gname + ": " + percent(double(good) / items.size()) + " within tolerance";
-            // Where (which group) is a measurement; a cause only where the group's vectors are
-            // the reference's rearranged.
-            bool cause = false;
-            if (dir >= 3) {
-                const auto [t, f] = best_rearrangement(s, r, items, cos_tol);
-                if (f > 0.9) d += "; it matches the reference as " + t.name() + ": that face's table row is wrong", cause = true;
-            }
-            (cause ? c.diagnostics : c.metrics).push_back(d);
-        }
-    }
+    if (groups && groups->count == n && groups->components == 1) vector_groups(spec, *groups, s, r, ok, dir, cos_tol, c);
     return c;
 }
 
@@ -210,6 +215,56 @@ std::string mapping_name(int m) {
     return out;
 }
 
+// Channels of the texture that are the reference's inverted (255 - b): a component's sign.
+void inverted_channels(const std::array<std::size_t, 8>& inverted, std::size_t n, Comparison& c) {
+    const char* channel[3] = {"red (x)", "green (y)", "blue (z)"};
+    for (int mask = 1; mask < 8; ++mask) {
+        if (inverted[mask] <= 0.9 * n) continue;
+        std::vector<std::string> names;
+        for (int k = 0; k < 3; ++k)
+            if (mask >> k & 1) names.push_back(channel[k]);
+        if (names.size() == 1)
+            c.diagnostics.push_back("the " + names[0] + " channel is inverted: that component has the wrong sign");
+        else
+            c.diagnostics.push_back("the " + names[0] + " and " + names[1] + (names.size() == 3 ? " and " + names[2] : "") +
+                                    " channels are inverted: those components have the wrong sign" +
+                                    (mask == 3 ? " (a normal map's n = (-dh/dx, -dh/dy, 1))" : ""));
+    }
+}
+
+// Each cube map face (or a square texture) that is the reference's mirrored, turned or
+// another face's.
+void orientation_diagnostics(const nlohmann::json& spec, const bumplab::Image& s, const bumplab::Image& r, int lsb,
+                             Comparison& c) {
+    const bool faces = spec.value("faces", false) && s.height == 6 * s.width;
+    const int size = faces ? s.width : 0;
+    if (faces) {
+        const char* names[6] = {"POSITIVE_X", "NEGATIVE_X", "POSITIVE_Y", "NEGATIVE_Y", "POSITIVE_Z", "NEGATIVE_Z"};
+        for (int f = 0; f < 6; ++f) {
+            if (window_match(s, f * size, r, f * size, size, 0, lsb) >= 0.99) continue;
+            std::string d = std::string("face ") + names[f] + " is wrong";
+            bool explained = false;
+            for (int m = 1; m < 8 && !explained; ++m)
+                if (window_match(s, f * size, r, f * size, size, m, lsb) >= 0.95) {
+                    d = std::string("face ") + names[f] + " oriented wrongly (" + mapping_name(m) + ")";
+                    explained = true;
+                }
+            for (int g = 0; g < 6 && !explained; ++g)
+                if (g != f && window_match(s, f * size, r, g * size, size, 0, lsb) >= 0.95) {
+                    d = std::string("face ") + names[f] + " holds the reference's " + names[g] + ": the faces are out of GL order";
+                    explained = true;
+                }
+            c.diagnostics.push_back(d);
+        }
+    } else if (s.width == s.height) {
+        for (int m = 1; m < 8; ++m)
+            if (window_match(s, 0, r, 0, s.width, m, lsb) >= 0.95) {
+                c.diagnostics.push_back("the texture matches the reference " + mapping_name(m));
+                break;
+            }
+    }
+}
+
 Comparison compare_texels(const nlohmann::json& spec, const Output& st, const Output& ref) {
     Comparison c;
     const bumplab::Image& s = st.image;
@@ -272,46 +327,8 @@ Comparison compare_texels(const nlohmann::json& spec, const Output& st, const Ou
         stub_output(c, "the texture is all black: the stub is still in place (the TODO is not done)");
         return c;
     }
-    const char* channel[3] = {"red (x)", "green (y)", "blue (z)"};
-    for (int mask = 1; mask < 8; ++mask) {
-        if (inverted[mask] <= 0.9 * n) continue;
-        std::vector<std::string> names;
-        for (int k = 0; k < 3; ++k)
-            if (mask >> k & 1) names.push_back(channel[k]);
-        if (names.size() == 1)
-            c.diagnostics.push_back("the " + names[0] + " channel is inverted: that component has the wrong sign");
-        else
-            c.diagnostics.push_back("the " + names[0] + " and " + names[1] + (names.size() == 3 ? " and " + names[2] : "") +
-                                    " channels are inverted: those components have the wrong sign" +
-                                    (mask == 3 ? " (a normal map's n = (-dh/dx, -dh/dy, 1))" : ""));
-    }
-    const bool faces = spec.value("faces", false) && s.height == 6 * s.width;
-    const int size = faces ? s.width : 0;
-    if (faces) {
-        const char* names[6] = {"POSITIVE_X", "NEGATIVE_X", "POSITIVE_Y", "NEGATIVE_Y", "POSITIVE_Z", "NEGATIVE_Z"};
-        for (int f = 0; f < 6; ++f) {
-            if (window_match(s, f * size, r, f * size, size, 0, lsb) >= 0.99) continue;
-            std::string d = std::string("face ") + names[f] + " is wrong";
-            bool explained = false;
-            for (int m = 1; m < 8 && !explained; ++m)
-                if (window_match(s, f * size, r, f * size, size, m, lsb) >= 0.95) {
-                    d = std::string("face ") + names[f] + " oriented wrongly (" + mapping_name(m) + ")";
-                    explained = true;
-                }
-            for (int g = 0; g < 6 && !explained; ++g)
-                if (g != f && window_match(s, f * size, r, g * size, size, 0, lsb) >= 0.95) {
-                    d = std::string("face ") + names[f] + " holds the reference's " + names[g] + ": the faces are out of GL order";
-                    explained = true;
-                }
-            c.diagnostics.push_back(d);
-        }
-    } else if (s.width == s.height) {
-        for (int m = 1; m < 8; ++m)
-            if (window_match(s, 0, r, 0, s.width, m, lsb) >= 0.95) {
-                c.diagnostics.push_back("the texture matches the reference " + mapping_name(m));
-                break;
-            }
-    }
+    inverted_channels(inverted, n, c);
+    orientation_diagnostics(spec, s, r, lsb, c);
     return c;
 }
 
@@ -346,7 +363,7 @@ std::size_t neighbourhood_over(const bumplab::Image& a, const bumplab::Image& b,
 // background in one picture only is at the silhouette. Says the share of each among the
 // pixels that differ by more than `tol`, and a likely cause only where one region holds 70%
 // of them (the evidence: a mistake of one term moves the pixels that term lights).
-void where_they_differ(const bumplab::Image& s, const bumplab::Image& r, int tol, Comparison& c) {
+void where_they_differ(const nlohmann::json& spec, const bumplab::Image& s, const bumplab::Image& r, int tol, Comparison& c) {
     // The background: the colour three or four of the reference's corners share (an object
     // that fills the picture to a corner leaves no background to tell).
     const int cx[4] = {0, r.width - 1, 0, r.width - 1}, cy[4] = {0, 0, r.height - 1, r.height - 1};
@@ -397,23 +414,22 @@ void where_they_differ(const bumplab::Image& s, const bumplab::Image& r, int tol
     std::string where;
     for (int k : order)
         if (count[k] >= 0.1 * total) where += (where.empty() ? "" : ", ") + percent(double(count[k]) / total) + " " + names[k];
-    c.metrics.push_back("where they differ: " + where);
+    // What the regions show goes on the "where they differ" line; the likely mistake is the
+    // cause alone, which a rubric may give in its own task's words (compare.causes).
     const auto most = [&](int k) { return count[k] >= 0.7 * total; };
+    std::string seen, key;
     if (most(ambient) && yours_brighter_unlit >= 0.7 * count[ambient])
-        c.diagnostics.push_back("yours is lit where the surface faces away from the light (N.L <= 0, where the reference shows "
-                                "the ambient term alone): the diffuse term max(N.L, 0) and the specular term must be 0 there");
+        seen = "yours is lit where the reference shows the ambient term alone (N.L <= 0)", key = "lit_facing_away";
     else if (most(ambient))
-        c.diagnostics.push_back("yours differs where the surface faces away from the light (N.L <= 0), where the reference "
-                                "shows the ambient term alone: is the ambient term added as given?");
+        seen = "yours differs where the reference shows the ambient term alone (N.L <= 0)", key = "ambient";
     else if (yours_unlit >= 0.7 * total)
-        c.diagnostics.push_back("yours shows the ambient term alone where the reference is lit: N.L is 0 or below there in "
-                                "yours, so the normal N or the light vector L points the wrong way (or is zero)");
+        seen = "yours is unlit (N.L <= 0) where the reference is lit", key = "unlit";
     else if (most(highlight))
-        c.diagnostics.push_back("the pictures differ in the highlights: the specular term (the half-angle vector H, "
-                                "max(N.H, 0), its exponent)");
+        seen = "most of it in the highlights", key = "highlights";
     else if (most(silhouette))
-        c.diagnostics.push_back("the object's outline is not the reference's: its shape (the positions, the triangles, the "
-                                "vertex shader's gl_Position), not its lighting");
+        seen = "the object's outline is not the reference's", key = "outline";
+    c.metrics.push_back("where they differ: " + where + (seen.empty() ? "" : "; " + seen));
+    if (!key.empty()) c.diagnostics.push_back(cause(spec, key));
 }
 
 Comparison compare_image(const nlohmann::json& spec, const Output& st, const Output& ref) {
@@ -460,7 +476,7 @@ Comparison compare_image(const nlohmann::json& spec, const Output& st, const Out
             same_as_corner += texel_diff(s, x, y, s, 0, 0) <= 2;
         }
     ls /= n, lr /= n;
-    if (same_as_corner <= 0.999 * n && spec.value("regions", "lit") == "lit" && radius == 0) where_they_differ(s, r, tol, c);
+    if (same_as_corner <= 0.999 * n && spec.value("regions", "lit") == "lit" && radius == 0) where_they_differ(spec, s, r, tol, c);
     if (same_as_corner > 0.999 * n) c.diagnostics.push_back("the render is one flat colour: nothing was drawn or lit");
     else if (ls < 0.8 * lr) c.diagnostics.push_back("the render is darker than the reference (mean luminance " + num(ls) + " vs " + num(lr) + ")");
     else if (ls > 1.25 * lr) c.diagnostics.push_back("the render is brighter than the reference (mean luminance " + num(ls) + " vs " + num(lr) + ")");

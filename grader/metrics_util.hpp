@@ -1,4 +1,4 @@
-// What the metrics share (grader/metrics.cpp, metrics_geometry.cpp): formatting, finite
+// What the metrics share (grader/metrics.cpp, metrics_tangents.cpp, metrics_geometry.cpp): formatting, finite
 // checks and 3-vectors. Internal to the grader's metrics.
 #pragma once
 #include <algorithm>
@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "grader/metrics.hpp"
+#include "grader/rubric_schema.hpp"
 
 namespace grader::metrics_detail {
 
@@ -20,6 +21,15 @@ namespace grader::metrics_detail {
 inline void stub_output(Comparison& c, const char* what) {
     c.diagnostics.push_back(what);
     c.stub_like = true;
+}
+
+// The likely cause a test names for a finding `key` (compare.causes), or the metric's general
+// one (rubric_schema.cpp, cause_keys: the one place both are written).
+inline std::string cause(const nlohmann::json& spec, const std::string& key) {
+    if (spec.contains("causes") && spec["causes"].contains(key)) return spec["causes"][key].get<std::string>();
+    for (const rubric_schema::Key& k : *rubric_schema::cause_keys(spec.value("metric", std::string())))
+        if (k.name == key) return k.default_value;
+    return "";
 }
 
 inline std::string percent(double f) {
@@ -134,9 +144,18 @@ inline const char* const kTransposed =
     "the matrices are the transposes of the reference's: rows and columns swapped (glm::mat3(a, b, c) takes columns)";
 
 
-// grader/metrics_geometry.cpp
+// grader/metrics_geometry.cpp: helpers of both geometry metrics
+// An output of one run named by a spec key, when it has `count` items of `comps` values.
+const Output* named_output(const nlohmann::json& spec, const char* key, const std::map<std::string, Output>* outputs,
+                           std::size_t count, int comps);
+Vec vec_at(const Output& o, std::size_t i);
+Vec cross3(const Vec& a, const Vec& b);
+double dot3(const Vec& a, const Vec& b);
+
+// grader/metrics_tangents.cpp
 Comparison compare_tangents(const nlohmann::json& spec, const Output& st, const Output& ref, const Output* groups,
                             const Context& context);
+// grader/metrics_geometry.cpp
 Comparison compare_mesh(const nlohmann::json& spec, const Context& ctx);
 
 }  // namespace grader::metrics_detail

@@ -1,6 +1,6 @@
 // The rubric's keys (grader/rubric_schema.hpp). Each list is what the grader's code reads:
 // the test's keys in grading_config.cpp and grading_grade.cpp, the case's in grading_probes.cpp
-// and group_views, the compare keys in metrics.cpp and metrics_geometry.cpp (each metric's
+// and group_views, the compare keys in metrics.cpp, metrics_tangents.cpp and metrics_geometry.cpp (each metric's
 // spec.value/contains/named_output calls), grading_grade.cpp (partial_credit, groups,
 // failure_hint, hint_baseline, distinctive_input) and calibrate. A key added to the code must be
 // added here, with its default as the code has it; fuzz/full_disk.sh compares the compare keys
@@ -51,6 +51,10 @@ const Key partial_credit = {"partial_credit", T::boolean, "false",
                             "otherwise a failed test scores 0 (needs groups and partial_credit_note)"};
 const Key partial_credit_note = {"partial_credit_note", T::string, "",
                                  "why this test's groups are scored apart (required beside partial_credit: true)"};
+const Key causes = {
+    "causes", T::object, "",
+    "the likely causes this test's failures name, in place of the metric's general ones (below): "
+    "in the words of the task the test checks, so that no cause of another task is named"};
 const Key distinctive_input = {
     "distinctive_input", T::object, "",
     "this test renders its baseline's case with one input changed (below)"};
@@ -60,9 +64,9 @@ const Key groups = {
     "an output of the reference's run labelling each item 0, 1, ... (per-group diagnostics)"};
 const Key group_names = {"group_names", T::strings, "[]", "the groups' names, in order"};
 
-std::map<std::string, std::vector<Key>> metric_keys() {
-    std::map<std::string, std::vector<Key>> m;
-    m["vectors"] = {
+// "vectors": directions compared by angle (and length, when unit).
+std::vector<Key> vectors_keys() {
+    return {
         threshold("angle_deg", T::number, "0.5",
                   "largest angle from the reference's direction, in degrees"),
         {"unit", T::boolean, "false", "the vectors must be unit length"},
@@ -77,14 +81,22 @@ std::map<std::string, std::vector<Key>> metric_keys() {
         partial_credit_note,
         distinctive_input,
     };
-    m["scalars"] = {
+}
+
+// "scalars": numbers compared by absolute difference.
+std::vector<Key> scalars_keys() {
+    return {
         threshold("tolerance", T::number, "1e-4", "largest absolute difference of each value"),
         pass_fraction("the fraction of values that must be within tolerance to pass"),
         partial_credit,
         partial_credit_note,
         distinctive_input,
     };
-    m["texels"] = {
+}
+
+// "texels": texture bytes compared channel by channel.
+std::vector<Key> texels_keys() {
+    return {
         threshold("lsb", T::integer, "1",
                   "largest difference of each byte (of red, green and blue)"),
         {"faces", T::boolean, "false",
@@ -94,7 +106,11 @@ std::map<std::string, std::vector<Key>> metric_keys() {
         partial_credit_note,
         distinctive_input,
     };
-    m["image"] = {
+}
+
+// "image": renders compared pixel by pixel, or by neighbourhood and SSIM.
+std::vector<Key> image_keys() {
+    return {
         threshold("pixel_tolerance", T::integer, "8",
                   "a pixel differs when a channel is off by more than this (of 255)"),
         threshold("max_fraction", T::number, "0.005",
@@ -109,9 +125,14 @@ std::map<std::string, std::vector<Key>> metric_keys() {
                "(ambient only, highlights, the rest of the lit surface, the silhouette); none: a "
                "view of colours that are no lighting (a vector as a colour, a wireframe)",
                {"lit", "none"}),
+        causes,
         distinctive_input,
     };
-    m["tangents"] = {
+}
+
+// "tangents": tangent frames: direction, length, handedness, orthogonality.
+std::vector<Key> tangents_keys() {
+    return {
         threshold("angle_deg", T::number, "0.5",
                   "largest angle from the reference's direction, in degrees"),
         {"unit", T::boolean, "true", "the tangents must be unit length"},
@@ -141,6 +162,7 @@ std::map<std::string, std::vector<Key>> metric_keys() {
         {"tdir", T::boolean, "false",
          "the per-triangle directions to recognise are tdir, not sdir"},
         {"items", T::string, "vertices", "what an item is called in the messages"},
+        causes,
         groups,
         group_names,
         pass_fraction("the fraction of items that must be right to pass"),
@@ -148,7 +170,11 @@ std::map<std::string, std::vector<Key>> metric_keys() {
         partial_credit_note,
         distinctive_input,
     };
-    m["mesh"] = {
+}
+
+// "mesh": meshes compared part by part: counts, positions, normals, texture coordinates, triangles.
+std::vector<Key> mesh_keys() {
+    return {
         required("mesh", T::string,
                  "the mesh's prefix: outputs PREFIX.positions, .normals, .texcoords, .indices"),
         choice("check", T::strings, "all five", "the parts compared",
@@ -165,7 +191,17 @@ std::map<std::string, std::vector<Key>> metric_keys() {
         partial_credit,
         partial_credit_note,
     };
-    return m;
+}
+
+std::map<std::string, std::vector<Key>> metric_keys() {
+    return {
+        {"vectors", vectors_keys()},
+        {"scalars", scalars_keys()},
+        {"texels", texels_keys()},
+        {"image", image_keys()},
+        {"tangents", tangents_keys()},
+        {"mesh", mesh_keys()},
+    };
 }
 
 const std::map<std::string, std::vector<Key>>& all_compare_keys() {
@@ -273,6 +309,9 @@ const std::vector<Key>& case_keys() {
         {"params", T::object, "{}", "the case's parameters, as that probe reads them"},
         {"inputs", T::object, "{}",
          "outputs of other tests given to the case, by the name the scene reads (below)"},
+        {"student_files", T::array, "[]",
+         "with run_with reference: these run-time files of the lab (shaders) are the submission's, "
+         "the others the reference's (a test of one shader alone)"},
         {"cpu_seconds", T::number, "10", "the probe's CPU limit"},
         {"wall_seconds", T::number, "20", "the probe's wall-clock limit"},
     };
@@ -286,6 +325,48 @@ const std::vector<Key>& input_keys() {
         required("output", T::string, "that test's output"),
     };
     return keys;
+}
+
+const std::vector<Key>* cause_keys(const std::string& metric) {
+    static const std::map<std::string, std::vector<Key>> keys = {
+        {"tangents",
+         {{"nonfinite", T::string, "a degenerate triangle not skipped, or a normalize() of a zero vector",
+           "the cause named when tangents are NaN or infinite"},
+          {"nonfinite_raw", T::string, "a degenerate triangle not skipped",
+           "the cause named when raw directions (unit false) are NaN or infinite"},
+          {"zero", T::string, "", "the cause named when tangents are zero where the reference's are not (none: the finding alone)"},
+          {"negated", T::string, "a sign flipped: the determinant, the order of the edges, or T along -s",
+           "the cause named when the tangents are the reference's negated"},
+          {"swapped", T::string, "the tangent is the reference's bitangent (sdir and tdir exchanged?)",
+           "the cause named when T and B are swapped"},
+          {"not_orthogonal", T::string, "Gram-Schmidt missing, T = t - n (n . t)",
+           "the cause named when the tangents are not orthogonal to N"},
+          {"normals_differ", T::string, "fix the normals first",
+           "the cause named when the tangents are not orthogonal to normals that are not the reference's"},
+          {"not_unit", T::string, "normalize missing", "the cause named when the tangents are not unit length"},
+          {"wrong_length", T::string, "the 1 / det factor, or each triangle's direction normalized before adding?",
+           "the cause named when the directions are right and the lengths are not"},
+          {"w_always_plus", T::string, "w = +1 where the reference has -1 (is w computed at all?)",
+           "the cause named when w is +1 wherever the handedness is flipped"},
+          {"w_reversed", T::string, "w = -1 where the reference has +1 (the sign test reversed?)",
+           "the cause named when w is -1 wherever the handedness is flipped"},
+          {"w_not_pm1", T::string, "w must be +1 or -1 (the handedness)",
+           "the cause named when w is not +1 or -1"}}},
+        {"image",
+         {{"lit_facing_away", T::string,
+           "the diffuse term max(N.L, 0) and the specular term must be 0 where the surface faces away from the light",
+           "the cause named when yours is lit where the reference shows the ambient term alone"},
+          {"ambient", T::string, "is the ambient term added as given?",
+           "the cause named when the pictures differ where the reference shows the ambient term alone"},
+          {"unlit", T::string, "N.L is 0 or below there in yours: the normal N or the light vector L points the wrong way (or is zero)",
+           "the cause named when yours is unlit where the reference is lit"},
+          {"highlights", T::string, "the specular term (the half-angle vector H, max(N.H, 0), its exponent)",
+           "the cause named when the pictures differ in the highlights"},
+          {"outline", T::string, "its shape (the positions, the triangles, the vertex shader's gl_Position), not its lighting",
+           "the cause named when the pictures differ at the object's outline"}}},
+    };
+    const auto it = keys.find(metric);
+    return it == keys.end() ? nullptr : &it->second;
 }
 
 const std::vector<Key>& distinctive_input_keys() {
@@ -388,6 +469,8 @@ std::string markdown() {
         part("`compare`, `" + metric + "`", own);
     }
     part("`compare.distinctive_input`", distinctive_input_keys());
+    part("`compare.causes`, `tangents`", *cause_keys("tangents"));
+    part("`compare.causes`, `image`", *cause_keys("image"));
     return s.str();
 }
 
