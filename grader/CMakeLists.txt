@@ -267,7 +267,7 @@ set_tests_properties("grader views: the same verdicts and pictures as cases made
 
 # A regrade from stored runs after a rubric change (a tolerance, points, a hint, a visibility,
 # a new test: tests/rubric_change.py) against a full grading, results.json byte for byte: over
-# the corpus (its wrong and correct entries, then its hostile ones), and a class of seven by
+# the corpus (its wrong and correct entries, then its hostile ones), and a class of eight by
 # grade-batch, whose byte-identical submissions must be run once (tests/test_regrade.py).
 add_test(NAME "grader regrade: from stored runs as afresh, the corpus's NN- entries"
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_regrade.py --build ${CMAKE_BINARY_DIR}
@@ -281,6 +281,12 @@ set_tests_properties("grader regrade: from stored runs as afresh, the corpus's N
   "grader regrade: from stored runs as afresh, the corpus's hostile entries"
   "grader regrade: a class from stored runs as afresh, identical submissions run once"
   PROPERTIES TIMEOUT 1800 COST 200 SKIP_RETURN_CODE 77)
+# The two over the corpus grade every entry three times (5 to 15 minutes each on 2 cores): label
+# "long", which `./bumplab test` (and so CI) leaves out; `./bumplab test -L long` (or
+# `ctest -L long` in the build) runs them (docs/grader.md, "Stored runs").
+set_tests_properties("grader regrade: from stored runs as afresh, the corpus's NN- entries"
+  "grader regrade: from stored runs as afresh, the corpus's hostile entries"
+  PROPERTIES LABELS long)
 
 # A submission that looks for the stored runs and tries to plant an entry (the corpus's
 # h-poison-store) against a store of its own: every entry already there unchanged, every new one

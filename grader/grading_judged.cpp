@@ -81,7 +81,7 @@ std::string lab_key(Work& w, const LabInfo& lab, const std::vector<RubricTest>& 
     if (!w.store->enabled()) return "";
     const Config& cfg = w.cfg;
     const Settings& s = w.settings;
-    KeyBuilder k("bumplab-lab-1");
+    KeyBuilder k("bumplab-lab-2");
     k.add("grader", grader_identity(w)).add("renderer", renderer_identity(w)).add("build", build_identity(w, lab));
     k.add("sandbox", w.sandbox.kind()).add("views", s.views ? "1" : "0");
     k.add("limits", std::to_string(s.probe_cpu) + " " + std::to_string(s.probe_wall) + " " + std::to_string(s.probe_memory_mib));
@@ -99,6 +99,9 @@ std::string lab_key(Work& w, const LabInfo& lab, const std::vector<RubricTest>& 
             const fs::path mine = w.root / "labs" / l->folder / f, theirs = fs::path(cfg.source_dir) / "solutions" / l->folder / f;
             k.add("file " + f, fs::is_regular_file(mine) ? sha256_hex(read_file(mine)) : std::string("none"));
             k.add("solution file " + f, fs::is_regular_file(theirs) ? sha256_hex(read_file(theirs)) : std::string("none"));
+            // The shipped stub: what the given code is (a diagnosis names its changed functions).
+            const fs::path stub = fs::path(cfg.source_dir) / "labs" / l->folder / f;
+            k.add("stub file " + f, fs::is_regular_file(stub) ? sha256_hex(read_file(stub)) : std::string("none"));
         }
     }
     return k.hex();

@@ -48,7 +48,7 @@ std::string run_key(Work& w, const ProbeJob& job) {
     if (!w.store->enabled() || !job.untrusted) return "";
     const LabInfo& lab = *job.lab;
     const Limits lim = probe_limits(w, job);
-    KeyBuilder k("bumplab-run-1");
+    KeyBuilder k("bumplab-run-2");
     k.add("grader", grader_identity(w)).add("renderer", renderer_identity(w)).add("build", build_identity(w, lab));
     k.add("sandbox", w.sandbox.kind());
     k.add("limits", std::to_string(lim.cpu_seconds) + " " + std::to_string(lim.wall_seconds) + " " +
@@ -59,10 +59,16 @@ std::string run_key(Work& w, const ProbeJob& job) {
     // The inputs by their bytes: another case's outputs (written anew by the grader) or the
     // reference's, so a case of a later wave is rerun whenever what it was given changed.
     for (const auto& [name, file] : job.inputs) k.add("input " + name, file_digest(w, file));
-    // The lab folder's files the probe reads at run time (shaders), and the sources.
+    // The lab folder's files the probe reads at run time (shaders), and the sources; a case's
+    // student_files (the submission's shaders in a run of the reference's code, ProbeJob.lab_files)
+    // by the submission's bytes, which that run reads instead of the reference's. Such a run is
+    // never the reference cache's (it holds the reference's runs alone), but it is as stored as
+    // any run of a submission's code: its key names which file came from where.
     for (const auto& f : lab.files) {
-        const fs::path p = fs::path(job.lab_dir) / f;
-        k.add("lab file " + f, fs::is_regular_file(p) ? sha256_hex(read_file(p)) : std::string("none"));
+        const auto own = job.lab_files.find(f);
+        const fs::path p = own != job.lab_files.end() ? fs::path(own->second) : fs::path(job.lab_dir) / f;
+        const std::string digest = fs::is_regular_file(p) ? sha256_hex(read_file(p)) : std::string("none");
+        k.add(own != job.lab_files.end() ? "student file " + f : "lab file " + f, digest);
     }
     // Every lab library it loads, as stage_probe picks them: the submission's, else the stub's.
     std::vector<const LabInfo*> loaded = {&lab};

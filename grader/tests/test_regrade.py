@@ -15,7 +15,8 @@ its "execution_time", and run_corpus.py's temporary folder's name) and the self-
 results; and the regrade must have run no case the first grading stored (the new test's case
 and the cases that were not stored, a limit's or a run made alone, run again).
 
-class: a class of seven (the solutions twice, the untouched stubs twice, three corpus entries)
+class: a class of eight (the solutions twice, the untouched stubs twice, four corpus entries, one
+of them a lab 02 shader that a case of the reference's code runs: case.student_files)
 is graded by grade-batch with an empty store; the second of each identical pair must have run
 no probe and no compile (timings.json). Then the rubrics change, and the class graded again
 from the store (--regrade) and graded afresh without a store must give the same results.json
@@ -123,7 +124,9 @@ def student_file(out, sid, name, binary=False):
 
 
 def make_class(klass):
-    """The solutions twice, the stubs twice, and three corpus entries over the solutions."""
+    """The solutions twice, the stubs twice, and four corpus entries over the solutions (02-eye-fixed
+    changes wall.vert alone, which a case with student_files runs with the reference's code: its
+    stored run must not be the solutions')."""
     def from_tree(sid, tree, entry=None):
         shutil.copytree(os.path.join(ROOT, tree), os.path.join(klass, sid, "labs"))
         for rel, data in (entry_files(entry) if entry else {}).items():
@@ -133,7 +136,7 @@ def make_class(klass):
     from_tree("s2-solutions-again", "solutions")
     from_tree("s3-stubs", "labs")
     from_tree("s4-stubs-again", "labs")
-    for k, entry in enumerate(["02-compile-error", "01-loop-one-long", "04-winding-reversed"]):
+    for k, entry in enumerate(["02-compile-error", "01-loop-one-long", "04-winding-reversed", "02-eye-fixed"]):
         from_tree(f"s{5 + k}-{entry}", "solutions", entry)
     return {"s2-solutions-again": "s1-solutions", "s4-stubs-again": "s3-stubs"}
 
