@@ -64,12 +64,12 @@ import signal
 import subprocess
 import sys
 import threading
-import time
 
 sys.dont_write_bytecode = True  # no __pycache__ beside the sources
 from batch_files import (batch_tmp_root, close_to_students, read_json,  # noqa: E402
                          remove_dead_tmp_root, remove_tree, write_atomic)
-from batch_summary import collect, finished, fmt_score, write_summary  # noqa: E402
+from batch_summary import Progress, collect, finished, fmt_score, write_summary  # noqa: E402
+from batch_stored import grade_stored  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ARCHIVES = (".tar.gz", ".tgz", ".zip", ".tar")
@@ -194,62 +194,6 @@ def install(out, sid, ready):
         os.rename(ready, final)
 
 
-# --- progress --------------------------------------------------------------------------------
-
-class Progress:
-    """done / failed / left and an ETA on stderr: one line redrawn in place on a terminal,
-    one line per finished student otherwise (logs, CI)."""
-
-    def __init__(self, total, kept):
-        self.total, self.done, self.failed = total, kept, 0
-        self.start, self.graded = time.monotonic(), 0
-        self.tty = sys.stderr.isatty()
-
-    def eta(self):
-        left = self.total - self.done - self.failed
-        if left == 0:
-            return "0:00"
-        if self.graded == 0:
-            return "--:--"
-        s = int((time.monotonic() - self.start) / self.graded * left + 0.5)
-        return f"{s // 3600}:{s % 3600 // 60:02d}:{s % 60:02d}" if s >= 3600 else f"{s // 60}:{s % 60:02d}"
-
-    def counts(self):
-        left = self.total - self.done - self.failed
-        return f"done {self.done}, failed {self.failed}, left {left}, ETA {self.eta()}"
-
-    def bar(self):
-        width, n = 30, self.done + self.failed
-        fill = width * n // self.total if self.total else width
-        return f"[{'#' * fill}{'.' * (width - fill)}] {n}/{self.total} {self.counts()}"
-
-    def draw(self):
-        if self.tty:
-            sys.stderr.write("\r\033[K" + self.bar())
-            sys.stderr.flush()
-
-    def student(self, sid, ok, line):
-        self.graded += 1
-        if ok:
-            self.done += 1
-        else:
-            self.failed += 1
-        n = self.done + self.failed
-        if self.tty:
-            if not ok:
-                sys.stderr.write(f"\r\033[K{sid}: {line}\n")
-            self.draw()
-        else:
-            width = len(str(self.total))
-            sys.stderr.write(f"[{n:{width}d}/{self.total}] {sid}: {line} ({self.counts()})\n")
-            sys.stderr.flush()
-
-    def end(self):
-        if self.tty:
-            sys.stderr.write("\n")
-            sys.stderr.flush()
-
-
 # --- grading ---------------------------------------------------------------------------------
 
 FAILED_REPORT = """<!DOCTYPE html>
@@ -289,6 +233,13 @@ def grade_one(ctx, sub, digest):
             why = f"the grader took longer than {ctx.timeout:g} s (--timeout) and was stopped"
     if not os.environ.get("BUMPLAB_KEEP_WORK"):  # kept for debugging, the grader's log says where
         remove_tree(scratch)
+    return finish_one(ctx, sub, digest, tmp, rc, why)
+
+
+def finish_one(ctx, sub, digest, tmp, rc, why):
+    """A student's grading in DIR/.work/ID made complete (its grader's log, a results.json and a
+    report.html whatever happened, done.json last); returns (ready folder, done)."""
+    log_path = os.path.join(tmp, "grader.log")
     with open(log_path, "rb") as f:
         text = f.read().decode("utf-8", "replace")
     final = os.path.join(ctx.out, "students", sub.id)
@@ -442,24 +393,32 @@ def cmd_grade(args):
     progress = Progress(len(selection), kept)
     progress.draw()
     failures = []
+
+    def take(s, make, summary=True):
+        try:
+            ready, done = make()
+            install(ctx.out, s.id, ready)
+        except OSError as e:  # ours, not the grader's (a full disk): that student stays to do
+            say(f"{s.id}: could not be graded: {e}")
+            return
+        students.update(collect(ctx.out, [s.id]))
+        if summary:
+            write_summary(ctx.out, students, title)
+        ok = done["status"] == "graded"
+        if not ok:
+            failures.append(s.id)
+        progress.student(s.id, ok, f"{fmt_score(done['score'])} / {fmt_score(done['max_score'])}"
+                         + ("" if ok else f", {done['status']}: {done.get('why', '')}"))
     try:
+        # A regrade: first every student the stored runs hold whole, in one grader process
+        # (batch_stored.py); the summary once they are in.
+        if args.regrade and todo and os.environ.get("BUMPLAB_RUN_STORE") != "off":
+            todo = grade_stored(ctx, todo, jobs, finish_one, lambda s, make: take(s, make, False))
+            write_summary(ctx.out, students, title)
         with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
             futures = submit_in_order(pool, ctx, todo)
             for fut in concurrent.futures.as_completed(futures):
-                s = futures[fut]
-                try:
-                    ready, done = fut.result()
-                    install(ctx.out, s.id, ready)
-                except OSError as e:  # ours, not the grader's (a full disk): that student stays to do
-                    say(f"{s.id}: could not be graded: {e}")
-                    continue
-                students.update(collect(ctx.out, [s.id]))
-                write_summary(ctx.out, students, title)
-                ok = done["status"] == "graded"
-                if not ok:
-                    failures.append(s.id)
-                progress.student(s.id, ok, f"{fmt_score(done['score'])} / {fmt_score(done['max_score'])}"
-                                 + ("" if ok else f", {done['status']}: {done.get('why', '')}"))
+                take(futures[fut], fut.result)
     except KeyboardInterrupt:
         progress.end()
         say("interrupted: the finished students are kept; run the same command again to go on")

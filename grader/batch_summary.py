@@ -1,9 +1,12 @@
 """What a class's grading writes about the finished students (grader/batch.py): summary.csv's
-rows, index.html (with the class overview, grader/overview.py) and overview.csv."""
+rows, index.html (with the class overview, grader/overview.py) and overview.csv, and the
+progress line on stderr while it grades."""
 import csv
 import html
 import io
 import os
+import sys
+import time
 
 import overview
 from batch_files import read_json, write_atomic
@@ -103,3 +106,59 @@ def write_summary(out, students, title):
     write_atomic(os.path.join(out, "summary.csv"), summary_csv(students), work)
     write_atomic(os.path.join(out, "overview.csv"), figures, work)
     write_atomic(os.path.join(out, "index.html"), page, work)
+
+
+# --- progress --------------------------------------------------------------------------------
+
+class Progress:
+    """done / failed / left and an ETA on stderr: one line redrawn in place on a terminal,
+    one line per finished student otherwise (logs, CI)."""
+
+    def __init__(self, total, kept):
+        self.total, self.done, self.failed = total, kept, 0
+        self.start, self.graded = time.monotonic(), 0
+        self.tty = sys.stderr.isatty()
+
+    def eta(self):
+        left = self.total - self.done - self.failed
+        if left == 0:
+            return "0:00"
+        if self.graded == 0:
+            return "--:--"
+        s = int((time.monotonic() - self.start) / self.graded * left + 0.5)
+        return f"{s // 3600}:{s % 3600 // 60:02d}:{s % 60:02d}" if s >= 3600 else f"{s // 60}:{s % 60:02d}"
+
+    def counts(self):
+        left = self.total - self.done - self.failed
+        return f"done {self.done}, failed {self.failed}, left {left}, ETA {self.eta()}"
+
+    def bar(self):
+        width, n = 30, self.done + self.failed
+        fill = width * n // self.total if self.total else width
+        return f"[{'#' * fill}{'.' * (width - fill)}] {n}/{self.total} {self.counts()}"
+
+    def draw(self):
+        if self.tty:
+            sys.stderr.write("\r\033[K" + self.bar())
+            sys.stderr.flush()
+
+    def student(self, sid, ok, line):
+        self.graded += 1
+        if ok:
+            self.done += 1
+        else:
+            self.failed += 1
+        n = self.done + self.failed
+        if self.tty:
+            if not ok:
+                sys.stderr.write(f"\r\033[K{sid}: {line}\n")
+            self.draw()
+        else:
+            width = len(str(self.total))
+            sys.stderr.write(f"[{n:{width}d}/{self.total}] {sid}: {line} ({self.counts()})\n")
+            sys.stderr.flush()
+
+    def end(self):
+        if self.tty:
+            sys.stderr.write("\n")
+            sys.stderr.flush()

@@ -8,6 +8,9 @@
 //   bumplab_grader --config ... reference --out DIR    reference data from solutions/
 //   bumplab_grader --config ... store clear|prune [MIB]  the stored runs removed (all, or the
 //                                                      least used beyond MIB; docs/grader.md)
+//   BUMPLAB_GRADE_LIST=FILE bumplab_grader --config ... grade-stored [--jobs N]
+//                                                      a class's submissions from their stored
+//                                                      runs alone, in one process (grade-batch)
 //   bumplab_grader rubric-keys                         the keys a rubric may have (docs/grader.md)
 //
 // One tangent's trip: the submission's manifest files are staged, each lab is compiled into
@@ -45,6 +48,7 @@ int usage() {
                  "       bumplab_grader --config FILE reference --out DIR\n"
                  "       bumplab_grader --config FILE sandbox      (which sandbox; exit 0 with the jail, 1 without)\n"
                  "       bumplab_grader --config FILE store clear|prune [MIB]   (the stored runs: docs/grader.md)\n"
+                 "       bumplab_grader --config FILE grade-stored [--jobs N]   (BUMPLAB_GRADE_LIST: grade-batch's regrade)\n"
                  "       bumplab_grader rubric-keys                (the keys a rubric may have, as docs/grader.md's table)\n";
     return 2;
 }
@@ -149,10 +153,13 @@ void prepare_grade(Work& w, Options& opt, const std::string& given) {
                              "give the submission's folder (holding labs/ or the lab folders), or a .zip / .tar.gz of it");
 }
 
+// grade-stored's word for a submission that needs a compile or a probe run (struct Work).
+constexpr int kNotStored = 4;
+
 // Grades what `opt` names and writes the reports: exit 0, or 3 where some tests could not be
 // judged for reasons of the grader's own (their verdict starts "grader error"; results.json is
 // complete and says which).
-int grade_and_report(Work& w, Options& opt, bool check) {
+int grade_and_report(Work& w, Options& opt, bool check, std::ostream& log = std::cout) {
     for (const auto& l : opt.labs) {
         bool known = false;
         for (const auto& lab : w.cfg.labs) known = known || l == lab.id || l == lab.folder;
@@ -170,8 +177,9 @@ int grade_and_report(Work& w, Options& opt, bool check) {
         say(said);
     }
     grader::Report report = grade(w, opt);
+    if (w.needs_run) return kNotStored;  // (grade-stored) nothing written: graded again on its own
     const auto report_start = std::chrono::steady_clock::now();
-    write_reports(report, fs::absolute(opt.out));
+    write_reports(report, fs::absolute(opt.out), log);
     w.timings.add("report", since(report_start));
     const Timings& timings = w.timings;
     const json t = {{"seconds", timings.seconds}, {"total", report.execution_time + since(report_start)},
@@ -189,9 +197,9 @@ int grade_and_report(Work& w, Options& opt, bool check) {
 // Grading failed as a whole: said on stderr, and (Gradescope needs a valid results.json
 // whatever happened) in a results.json of one failed test. Exit 2 for the instructor's usage
 // errors (a broken rubric, a refused sandbox), else 1.
-int failed(const std::exception& e, const Options& opt) {
+int failed(const std::exception& e, const Options& opt, std::ostream& log = std::cerr) {
     // The message may name a file of the submission's: shown as text that cannot lie.
-    std::cerr << "bumplab_grader: " << grader::untrusted::text(e.what()) << "\n";
+    log << "bumplab_grader: " << grader::untrusted::text(e.what()) << "\n";
     const int status = dynamic_cast<const RubricError*>(&e) || dynamic_cast<const UsageError*>(&e) ? 2 : 1;
     if (opt.out.empty()) return status;
     grader::Report r;
@@ -211,6 +219,51 @@ int failed(const std::exception& e, const Options& opt) {
         std::cerr << "bumplab_grader: could not write " << results.string() << " either: " << again.what() << "\n";
     }
     return status;
+}
+
+// `grade-stored` (grade-batch --regrade, docs/grader.md "Stored runs"): the submissions of the
+// list that BUMPLAB_GRADE_LIST names ({"students": [{"submission": PATH, "out": DIR}, ...]},
+// the batch's own file, so that no command line names a student), graded in this one process,
+// `--jobs` at a time, each as `grade` would (its own scratch folder; OUT/grader.log holds what
+// that grader would have printed), but from the stored runs alone: nothing of a submission's is
+// compiled or run here. For each, in the order they end, a line "K STATUS" on stdout: K its
+// place in the list, STATUS grade's exit status, or 4 where it needs a compile or a probe run
+// (its folder then holds nothing of use: the batch grades it with a grader of its own).
+int grade_stored(const Config& cfg, const Settings& settings, isolation::Sandbox& sandbox, Work& primer,
+                 const CommandLine& c) {
+    if (settings.grade_list.empty() || !c.positional.empty() || !c.opt.out.empty()) return usage();
+    const json list = json::parse(read_file(settings.grade_list));
+    const json& students = list.at("students");
+    // What every grading asks and no submission changes, asked once for all.
+    grader_identity(primer);
+    renderer_identity(primer);
+    for (const auto& lab : cfg.labs) build_identity(primer, lab);
+    std::mutex out_mutex;
+    parallel_for(students.size(), std::max(1, c.opt.jobs), [&](std::size_t k) {
+        Options opt = c.opt;
+        opt.jobs = 1;
+        opt.out = students[k].at("out").get<std::string>();
+        Work w{cfg, settings, sandbox};
+        w.stored_only = true;
+        w.renderer = primer.renderer, w.builds = primer.builds, w.digests = primer.digests;
+        std::ostringstream said;
+        int status = 1;
+        CommandLine one = c;  // as grade's: the scratch folder outside this submission and its output
+        one.command = "grade", one.opt.out = opt.out, one.positional = {students[k].at("submission").get<std::string>()};
+        try {
+            w.root = make_scratch(sandbox, cfg, one);
+            prepare_grade(w, opt, one.positional[0]);
+            status = grade_and_report(w, opt, false, said);
+        } catch (const std::exception& e) {
+            status = w.needs_run ? kNotStored : failed(e, opt, said);
+        }
+        std::error_code ec;
+        if (!w.root.empty() && !settings.keep_work) fs::remove_all(w.root, ec);
+        if (status != kNotStored) write_text(fs::path(opt.out) / "grader.log", said.str());
+        std::lock_guard<std::mutex> lock(out_mutex);
+        std::cout << k << " " << status << std::endl;
+    });
+    return 0;
 }
 
 // `store clear` and `store prune [MIB]` (docs/grader.md, "Stored runs"): the stored runs
@@ -289,6 +342,7 @@ int main(int argc, char** argv) {
         }
         if (c.command == "reference") return opt.out.empty() ? usage() : make_reference(w, opt.out);
         if (c.command == "store") return store_command(cfg, settings, c.positional);
+        if (c.command == "grade-stored") return grade_stored(cfg, settings, *sandbox, w, c);
         if (c.command == "grade") {
             if (c.positional.size() != 1 || opt.out.empty()) return usage();
             prepare_grade(w, opt, c.positional[0]);

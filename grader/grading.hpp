@@ -103,6 +103,7 @@ struct Settings {
     std::string run_store;        // BUMPLAB_RUN_STORE: another folder for the stored runs, or "off"
     bool views = true;            // BUMPLAB_VIEWS=0: every render case a run of its own (test_views.py)
     std::string grade_submission, grade_out;  // BUMPLAB_GRADE_SUBMISSION, BUMPLAB_GRADE_OUT (grade-batch)
+    std::string grade_list;       // BUMPLAB_GRADE_LIST: grade-stored's list of submissions (grade-batch)
 };
 // Reads them through `get` (std::getenv in main()); a value it cannot use is a bumplab::Error
 // naming the variable and what it may be.
@@ -143,6 +144,14 @@ struct Work {
     std::map<std::string, std::string> digests{};  // file -> its SHA-256 (file_digest)
     // The stored runs (grading_store.hpp), opened by grade(); off for the self-check.
     std::shared_ptr<const RunStore> store = std::make_shared<const RunStore>(RunStore::off("not opened"));
+    // A grading from stored runs alone (grade-stored, grade-batch's regrade in one process):
+    // nothing of the submission's is compiled or run. One that would have to sets needs_run
+    // instead, stores nothing, and is discarded: the submission is graded again by a grader of
+    // its own.
+    bool stored_only = false;
+    std::atomic<bool> needs_run{false};
+    // Whether this grading may store what it made (not once a run or compile was left out).
+    bool may_store() const { return !needs_run.load(); }
 
     fs::path next_view(const std::string& what) { return root / "views" / (what + "-" + std::to_string(views++)); }
     std::unique_ptr<View> view(const std::string& what) { return sandbox.view(next_view(what)); }
@@ -362,7 +371,7 @@ bool selected(const Options& o, const LabInfo& lab);
 
 grader::Report grade(Work& w, const Options& opt);
 
-void write_reports(const grader::Report& report, const fs::path& out);
+void write_reports(const grader::Report& report, const fs::path& out, std::ostream& say = std::cout);
 
 
 // Measures what the render thresholds must absorb: each render test's reference against the

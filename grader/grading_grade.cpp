@@ -539,13 +539,13 @@ grader::Report grade(Work& w, const Options& opt) {
     return report;
 }
 
-void write_reports(const grader::Report& report, const fs::path& out) {
+void write_reports(const grader::Report& report, const fs::path& out, std::ostream& say) {
     // results.json last: it is what Gradescope and grade-batch read, so it exists only when
     // the report beside it was written in full.
     write_text(out / "report.html", grader::report_html(report, out.string()));
     write_text(out / "results.json", grader::results_json(report));
-    std::cout << grader::summary_text(report);
-    std::cout << "report: " << (out / "report.html").string() << "\n";
+    say << grader::summary_text(report);
+    say << "report: " << (out / "report.html").string() << "\n";
 }
 
 int calibrate(Work& w) {

@@ -137,7 +137,7 @@ std::optional<std::vector<TestResult>> stored_results(Work& w, const std::string
 }
 
 void store_results(Work& w, const std::string& key, const std::vector<TestResult>& results, const fs::path& out) {
-    if (key.empty()) return;
+    if (key.empty() || !w.may_store()) return;
     // A result of the grader's own failing, or one read near the grading's cap on the
     // submission's outputs (which labs graded side by side reach in no fixed order), is not kept.
     if (w.outputs_spent.load() > untrusted::Caps{}.grading_bytes / 4) return;

@@ -194,6 +194,12 @@ ProbeRun run_probe(Work& w, const ProbeJob& job, const Prefetched* done) {
         const auto it = done->find(job.dir.string());
         if (it != done->end()) return finish_probe(w, job, it->second, lim);
     }
+    if (w.stored_only && job.untrusted) {  // not run here: the submission is graded again on its own
+        w.needs_run = true;
+        ProbeRun pr;
+        pr.verdict = "not stored";
+        return pr;
+    }
     const ProbeStage st = stage_probe(w, {job});
     isolation::Child child{{st.probe, "--case", "case.json", "--out", "out"}, st.view.get(), st.dirs[0], st.env, lim, st.untrusted};
     const grader::RunResult r = w.sandbox.run(child);
@@ -313,6 +319,11 @@ std::optional<grader::RunResult> batch_result(const Work& w, const ProbeJob& job
 void run_batch(Work& w, const std::vector<ProbeJob>& jobs, Prefetched& done,
                std::mutex& mutex, std::size_t gate) {
     if (jobs.empty()) return;
+    if (w.stored_only && std::any_of(jobs.begin(), jobs.end(), [](const ProbeJob& j) { return j.untrusted; })) {
+        // Not run here: the submission is graded again on its own.
+        w.needs_run = true;
+        return;
+    }
     if (gate == 0 || gate >= jobs.size()) gate = SIZE_MAX;  // all on one side: nothing to wait for
     grader::Limits batch_lim;
     batch_lim.wall_seconds = 5, batch_lim.cpu_seconds = 1, batch_lim.idle_seconds = 0;

@@ -53,6 +53,7 @@ Settings read_settings(const std::function<const char*(const char*)>& get) {
     s.views = flag("BUMPLAB_VIEWS", get("BUMPLAB_VIEWS"), true);
     s.grade_submission = text("BUMPLAB_GRADE_SUBMISSION");
     s.grade_out = text("BUMPLAB_GRADE_OUT");
+    s.grade_list = text("BUMPLAB_GRADE_LIST");
     return s;
 }
 

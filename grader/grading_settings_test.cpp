@@ -29,6 +29,7 @@ TEST_CASE("an empty environment: the defaults") {
     CHECK(s.reference_cache.empty());
     CHECK(s.run_store.empty());
     CHECK(s.grade_submission.empty());
+    CHECK(s.grade_list.empty());
 }
 
 TEST_CASE("every variable read into its field") {
@@ -39,7 +40,8 @@ TEST_CASE("every variable read into its field") {
                                      {"BUMPLAB_VIEWS", "0"},
                                      {"BUMPLAB_RUN_STORE", "/store"},
                                      {"BUMPLAB_GRADE_SUBMISSION", "sub"},
-                                     {"BUMPLAB_GRADE_OUT", "out"}});
+                                     {"BUMPLAB_GRADE_OUT", "out"},
+                                     {"BUMPLAB_GRADE_LIST", "list.json"}});
     CHECK(s.sandbox == "rlimits");
     CHECK(s.probe_cpu == 2);
     CHECK(s.probe_wall == 12.5);
@@ -51,6 +53,7 @@ TEST_CASE("every variable read into its field") {
     CHECK(from({{"BUMPLAB_RUN_STORE", "off"}}).run_store == "off");
     CHECK(s.grade_submission == "sub");
     CHECK(s.grade_out == "out");
+    CHECK(s.grade_list == "list.json");
     CHECK(from({{"BUMPLAB_PROBE_LIMITS", "wall=4"}}).probe_cpu == 0);
     CHECK(from({{"BUMPLAB_SANDBOX", "direct"}}).sandbox == "direct");
 }

@@ -259,11 +259,15 @@ std::string compile_or_reuse(Work& w, const LabInfo& lab, const fs::path& work, 
             return *error;
         }
     }
+    if (w.stored_only) {  // not compiled here: the submission is graded again on its own
+        w.needs_run = true;
+        return "not stored";
+    }
     grader::Verdict verdict = grader::Verdict::could_not_start;
     const std::string error = compile_lab(w, lab, work, limits, verdict);
     // Words that name this grading's scratch folder (without the jail the compile sees its view
     // there) would name another's when read back: not stored.
-    if (key.empty() || (verdict != grader::Verdict::ok && verdict != grader::Verdict::failed_exit) ||
+    if (key.empty() || !w.may_store() || (verdict != grader::Verdict::ok && verdict != grader::Verdict::failed_exit) ||
         error.find(w.root.string()) != std::string::npos)
         return error;
     fs::remove_all(got, ec);

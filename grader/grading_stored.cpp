@@ -118,6 +118,7 @@ void take_stored(Work& w, std::vector<ProbeJob>& jobs, std::size_t& gate, Prefet
 
 int store_runs(Work& w, const std::vector<ProbeJob>& jobs, const Prefetched& done, std::mutex& mutex) {
     if (!w.store->enabled()) return 0;
+    if (!w.may_store()) return int(jobs.size());
     int unkept = 0;
     for (const ProbeJob& job : jobs) {
         std::optional<RunResult> r;
