@@ -237,7 +237,7 @@ int grade_stored(const Config& cfg, const Settings& settings, isolation::Sandbox
     // What every grading asks and no submission changes, asked once for all.
     grader_identity(primer);
     renderer_identity(primer);
-    for (const auto& lab : cfg.labs) build_identity(primer, lab);
+    for (const auto& lab : cfg.labs) build_identity(primer, lab), compile_identity(primer, lab);
     std::mutex out_mutex;
     parallel_for(students.size(), std::max(1, c.opt.jobs), [&](std::size_t k) {
         Options opt = c.opt;

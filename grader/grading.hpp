@@ -320,6 +320,8 @@ std::string renderer_identity(Work& w);
 // textures), as a hash. A course that edits a scene or the framework gets new references, not
 // a cache entry that the students' renders, made by the new probe, no longer match.
 std::string build_identity(Work& w, const LabInfo& lab);
+// What makes a lab's compile but its sources (grading_stage.cpp), asked once a process.
+std::string compile_identity(Work& w, const LabInfo& lab);
 
 struct Options;
 

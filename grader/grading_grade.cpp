@@ -499,6 +499,7 @@ grader::Report grade(Work& w, const Options& opt) {
     const Stage st = stage_and_compile(w, labs, fs::absolute(opt.submission), w.root, std::max(1, opt.jobs),
                                        opt.shipped_reference.empty());
     w.timings.add("compile", since(start));
+    if (w.needs_run) return report;  // (grade-stored) a compile not stored: graded again on its own
     report.ignored_files = st.ignored;
     if (st.taken == 0 && !opt.public_only) {
         const std::string note = "The submission holds none of the files the labs ask for (labs/NN-topic/..., "

@@ -124,7 +124,13 @@ std::optional<std::vector<TestResult>> stored_results(Work& w, const std::string
                     const fs::path name = fs::path(*image).filename();
                     if (name.empty() || name.string()[0] == '.' || *image != "images/" + name.string())
                         throw bumplab::Error("a stored lab result names a picture outside images/");
-                    fs::copy_file(got / "images" / name, out / "images" / name, fs::copy_options::overwrite_existing);
+                    // Moved where it can be (the scratch folder and the output on one file
+                    // system), else copied: a lab's pictures are megabytes.
+                    std::error_code moved;
+                    fs::rename(got / "images" / name, out / "images" / name, moved);
+                    const bool gone = moved && !fs::exists(got / "images" / name) && fs::exists(out / "images" / name);
+                    if (moved && !gone)  // (gone: moved already, for another test that shows it)
+                        fs::copy_file(got / "images" / name, out / "images" / name, fs::copy_options::overwrite_existing);
                 }
         fs::remove_all(got, ec);
         std::lock_guard<std::mutex> lock(w.timings.mutex);

@@ -211,11 +211,18 @@ std::string compile_lab(Work& w, const LabInfo& lab, const fs::path& work, const
                                                       : "the compiler " + grader::describe(r, compile_limits) + "\n" + r.output;
 }
 
-// What makes a lab's compile: the grader, the compiler, the flags, the precompiled header,
-// the core library, every header the compile may include and the staged sources, by their
-// bytes (the build's files by size and time: the instructor's, and large).
-std::string compile_key(Work& w, const LabInfo& lab, const fs::path& work) {
-    if (!w.store->enabled()) return "";
+}  // namespace
+
+// What makes a lab's compile but its sources: the grader, the compiler, the flags, the
+// precompiled header, the core library and every header the compile may include (by their
+// bytes; the build's files by size and time: the instructor's, and large). The same for every
+// submission: asked once a process (grade-stored grades a class in one).
+std::string compile_identity(Work& w, const LabInfo& lab) {
+    const std::string name = "compile:" + lab.folder;
+    {
+        std::lock_guard<std::mutex> lock(w.identity_mutex);
+        if (const auto it = w.digests.find(name); it != w.digests.end()) return it->second;
+    }
     const Config& cfg = w.cfg;
     auto made = [](const fs::path& p) {
         std::error_code ec;
@@ -225,7 +232,7 @@ std::string compile_key(Work& w, const LabInfo& lab, const fs::path& work) {
         return real.string() + " " + std::to_string(st.st_size) + " " + std::to_string(st.st_mtim.tv_sec) + "." +
                std::to_string(st.st_mtim.tv_nsec);
     };
-    KeyBuilder k("bumplab-compile-1");
+    KeyBuilder k("bumplab-compile-build-1");
     k.add("grader", grader_identity(w)).add("sandbox", w.sandbox.kind()).add("compiler", cfg.cxx + " " + made(cfg.cxx));
     for (const auto& f : kCompileFlags) k.add("flag", f);
     for (const auto& f : cfg.link_flags) k.add("link flag", f);
@@ -233,6 +240,18 @@ std::string compile_key(Work& w, const LabInfo& lab, const fs::path& work) {
     k.add("core", made(cfg.core_lib));
     if (!cfg.pch.empty()) k.add("pch", read_file(cfg.pch)).add("pch built", made(cfg.pch + ".gch"));
     for (const auto& h : compile_headers(cfg, lab)) k.add("header " + h, read_file(fs::path(cfg.source_dir) / h));
+    const std::string id = k.hex();
+    std::lock_guard<std::mutex> lock(w.identity_mutex);
+    return w.digests[name] = id;
+}
+
+namespace {
+
+// What makes a lab's compile: compile_identity and the staged sources, by their bytes.
+std::string compile_key(Work& w, const LabInfo& lab, const fs::path& work) {
+    if (!w.store->enabled()) return "";
+    KeyBuilder k("bumplab-compile-2");
+    k.add("build", compile_identity(w, lab));
     for (const auto& f : lab.files)
         if (f.size() > 4 && f.substr(f.size() - 4) == ".cpp")
             k.add("source " + f, read_file(work / "labs" / lab.folder / f));

@@ -68,11 +68,16 @@ std::string html_escape(const std::string& in) {
 // it) rather than leaving a broken picture in a report that looks complete.
 std::string data_uri(const std::string& dir, const std::string& rel) {
     const std::string path = dir + "/" + rel;
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream s;
-    if (!in || !(s << in.rdbuf()) || s.str().empty())
+    std::ifstream in(path, std::ios::binary | std::ios::ate);
+    std::string bytes;
+    if (in) {
+        bytes.resize(std::size_t(std::max<std::streamoff>(0, in.tellg())));
+        in.seekg(0);
+        in.read(bytes.data(), std::streamsize(bytes.size()));
+    }
+    if (!in || bytes.empty())
         throw bumplab::Error(path + ": cannot read the image for report.html", "was the disk full? grade again");
-    return "data:image/png;base64," + bumplab::base64(s.str());
+    return "data:image/png;base64," + bumplab::base64(bytes);
 }
 
 double total(const Report& r, bool max) {
