@@ -153,8 +153,10 @@ void prepare_grade(Work& w, Options& opt, const std::string& given) {
                              "give the submission's folder (holding labs/ or the lab folders), or a .zip / .tar.gz of it");
 }
 
-// grade-stored's word for a submission that needs a compile or a probe run (struct Work).
+// grade-stored's word for a submission that needs a compile or a probe run (struct Work), or
+// an archive's unpacking.
 constexpr int kNotStored = 4;
+struct NotStored {};
 
 // Grades what `opt` names and writes the reports: exit 0, or 3 where some tests could not be
 // judged for reasons of the grader's own (their verdict starts "grader error"; results.json is
@@ -238,7 +240,7 @@ int grade_stored(const Config& cfg, const Settings& settings, isolation::Sandbox
     grader_identity(primer);
     renderer_identity(primer);
     for (const auto& lab : cfg.labs) build_identity(primer, lab), compile_identity(primer, lab);
-    std::mutex out_mutex;
+    std::mutex out_mutex, prepare_mutex;
     parallel_for(students.size(), std::max(1, c.opt.jobs), [&](std::size_t k) {
         Options opt = c.opt;
         opt.jobs = 1;
@@ -251,9 +253,17 @@ int grade_stored(const Config& cfg, const Settings& settings, isolation::Sandbox
         CommandLine one = c;  // as grade's: the scratch folder outside this submission and its output
         one.command = "grade", one.opt.out = opt.out, one.positional = {students[k].at("submission").get<std::string>()};
         try {
+            // No child runs here (Work::stored_only), the unpacking of an archive neither: the
+            // sandbox's scratch folder (the last one made) then serves none.
+            if (!fs::is_directory(one.positional[0])) throw NotStored();
             w.root = make_scratch(sandbox, cfg, one);
-            prepare_grade(w, opt, one.positional[0]);
+            {
+                std::lock_guard<std::mutex> lock(prepare_mutex);  // the trees closed one grading at a time
+                prepare_grade(w, opt, one.positional[0]);
+            }
             status = grade_and_report(w, opt, false, said);
+        } catch (const NotStored&) {
+            status = kNotStored;
         } catch (const std::exception& e) {
             status = w.needs_run ? kNotStored : failed(e, opt, said);
         }

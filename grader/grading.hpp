@@ -145,9 +145,9 @@ struct Work {
     // The stored runs (grading_store.hpp), opened by grade(); off for the self-check.
     std::shared_ptr<const RunStore> store = std::make_shared<const RunStore>(RunStore::off("not opened"));
     // A grading from stored runs alone (grade-stored, grade-batch's regrade in one process):
-    // nothing of the submission's is compiled or run. One that would have to sets needs_run
-    // instead, stores nothing, and is discarded: the submission is graded again by a grader of
-    // its own.
+    // no child runs (no compile, no probe, the reference's neither: its cache serves). One that
+    // would need one sets needs_run instead, stores nothing, and is discarded: the submission
+    // is graded again by a grader of its own.
     bool stored_only = false;
     std::atomic<bool> needs_run{false};
     // Whether this grading may store what it made (not once a run or compile was left out).

@@ -194,7 +194,7 @@ ProbeRun run_probe(Work& w, const ProbeJob& job, const Prefetched* done) {
         const auto it = done->find(job.dir.string());
         if (it != done->end()) return finish_probe(w, job, it->second, lim);
     }
-    if (w.stored_only && job.untrusted) {  // not run here: the submission is graded again on its own
+    if (w.stored_only) {  // no child runs in grade-stored: the submission is graded again on its own
         w.needs_run = true;
         ProbeRun pr;
         pr.verdict = "not stored";
@@ -319,8 +319,7 @@ std::optional<grader::RunResult> batch_result(const Work& w, const ProbeJob& job
 void run_batch(Work& w, const std::vector<ProbeJob>& jobs, Prefetched& done,
                std::mutex& mutex, std::size_t gate) {
     if (jobs.empty()) return;
-    if (w.stored_only && std::any_of(jobs.begin(), jobs.end(), [](const ProbeJob& j) { return j.untrusted; })) {
-        // Not run here: the submission is graded again on its own.
+    if (w.stored_only) {  // no child runs in grade-stored: the submission is graded again on its own
         w.needs_run = true;
         return;
     }
