@@ -12,5 +12,7 @@
 namespace bumplab {
 
 std::string base64(std::string_view bytes);
+// The same, appended to `out` (a page that inlines megabytes of pictures makes no copy).
+void base64_append(std::string& out, std::string_view bytes);
 
 }  // namespace bumplab

@@ -92,19 +92,18 @@ static std::string student_files_fault(const json& t, const json& c, const LabIn
     return "";
 }
 
-std::vector<RubricTest> load_rubric(const Config& cfg, const LabInfo& lab) {
-    const fs::path path = fs::path(cfg.rubric_dir) / (lab.folder + ".json");
-    if (!fs::exists(path)) return {};
-    const std::string hint = "fix the rubric file (docs/grader.md, \"Rubrics\", lists the keys)";
+namespace {
+
+const char* const kRubricHint = "fix the rubric file (docs/grader.md, \"Rubrics\", lists the keys)";
+
+// A rubric's tests from its file's bytes, checked (load_rubric).
+std::vector<RubricTest> rubric_from(const Config& cfg, const LabInfo& lab, const fs::path& path, const std::string& text) {
+    const std::string hint = kRubricHint;
     json j;
-    {
-        std::ifstream in(path);
-        if (!in) throw RubricError(path.string() + ": cannot read the rubric (" + std::strerror(errno) + ")", hint);
-        try {
-            j = json::parse(in);
-        } catch (const std::exception& e) {
-            throw RubricError(path.string() + ": not valid JSON: " + e.what(), hint);
-        }
+    try {
+        j = json::parse(text);
+    } catch (const std::exception& e) {
+        throw RubricError(path.string() + ": not valid JSON: " + e.what(), hint);
     }
     if (!j.is_object() || !j.contains("tests") || !j["tests"].is_array())
         throw RubricError(path.string() + ": the rubric must be an object with a \"tests\" array", hint);
@@ -186,6 +185,31 @@ std::vector<RubricTest> load_rubric(const Config& cfg, const LabInfo& lab) {
                                   cmp["distinctive_input"]["baseline"].get<std::string>() + "')",
                               hint);
     }
+    return tests;
+}
+
+}  // namespace
+
+std::vector<RubricTest> load_rubric(const Config& cfg, const LabInfo& lab) {
+    const fs::path path = fs::path(cfg.rubric_dir) / (lab.folder + ".json");
+    if (!fs::exists(path)) return {};
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream bytes;
+    if (!in || !(bytes << in.rdbuf()))
+        throw RubricError(path.string() + ": cannot read the rubric (" + std::strerror(errno) + ")", kRubricHint);
+    const std::string text = bytes.str();
+    // Checked once per process and file content: a grading reads each rubric twice, and
+    // grade-stored grades a class in one process.
+    static std::mutex mutex;
+    static std::map<std::string, std::pair<std::string, std::vector<RubricTest>>> known;  // "lab path" -> (bytes, tests)
+    const std::string name = lab.folder + " " + path.string();
+    {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (const auto it = known.find(name); it != known.end() && it->second.first == text) return it->second.second;
+    }
+    std::vector<RubricTest> tests = rubric_from(cfg, lab, path, text);
+    std::lock_guard<std::mutex> lock(mutex);
+    known[name] = {text, tests};
     return tests;
 }
 

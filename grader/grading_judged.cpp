@@ -98,10 +98,10 @@ std::string lab_key(Work& w, const LabInfo& lab, const std::vector<RubricTest>& 
         for (const auto& f : l->files) {
             const fs::path mine = w.root / "labs" / l->folder / f, theirs = fs::path(cfg.source_dir) / "solutions" / l->folder / f;
             k.add("file " + f, fs::is_regular_file(mine) ? sha256_hex(read_file(mine)) : std::string("none"));
-            k.add("solution file " + f, fs::is_regular_file(theirs) ? sha256_hex(read_file(theirs)) : std::string("none"));
+            k.add("solution file " + f, fs::is_regular_file(theirs) ? file_digest(w, theirs) : std::string("none"));
             // The shipped stub: what the given code is (a diagnosis names its changed functions).
             const fs::path stub = fs::path(cfg.source_dir) / "labs" / l->folder / f;
-            k.add("stub file " + f, fs::is_regular_file(stub) ? sha256_hex(read_file(stub)) : std::string("none"));
+            k.add("stub file " + f, fs::is_regular_file(stub) ? file_digest(w, stub) : std::string("none"));
         }
     }
     return k.hex();

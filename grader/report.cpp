@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -64,9 +66,9 @@ std::string html_escape(const std::string& in) {
     return out;
 }
 
-// An image of the report, inlined. One that cannot be read fails the report (an Error naming
-// it) rather than leaving a broken picture in a report that looks complete.
-std::string data_uri(const std::string& dir, const std::string& rel) {
+// An image of the report, inlined (appended to `page`). One that cannot be read fails the report
+// (an Error naming it) rather than leaving a broken picture in a report that looks complete.
+void append_data_uri(std::string& page, const std::string& dir, const std::string& rel) {
     const std::string path = dir + "/" + rel;
     std::ifstream in(path, std::ios::binary | std::ios::ate);
     std::string bytes;
@@ -77,7 +79,8 @@ std::string data_uri(const std::string& dir, const std::string& rel) {
     }
     if (!in || bytes.empty())
         throw bumplab::Error(path + ": cannot read the image for report.html", "was the disk full? grade again");
-    return "data:image/png;base64," + bumplab::base64(bytes);
+    page += "data:image/png;base64,";
+    bumplab::base64_append(page, bytes);
 }
 
 double total(const Report& r, bool max) {
@@ -214,6 +217,17 @@ std::string summary_text(const Report& raw, bool for_student) { return summary_o
 
 std::string report_html(const Report& raw, const std::string& out_dir) {
     const Report r = cleaned(raw);
+    // The page, made in one string sized for its pictures (megabytes, inlined); `h` holds the
+    // text since the last picture.
+    std::string page;
+    std::uintmax_t pictures = 0;
+    for (const auto& t : r.tests)
+        for (const std::string* img : {&t.image_reference, &t.image_student, &t.image_diff}) {
+            std::error_code ec;
+            const std::uintmax_t n = img->empty() ? 0 : std::filesystem::file_size(out_dir + "/" + *img, ec);
+            pictures += ec ? 0 : n;
+        }
+    page.reserve(std::size_t(pictures / 3 * 4 + (1u << 16)));
     std::ostringstream h;
     h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>" << html_escape(r.title)
       << "</title>\n<style>\n"
@@ -246,9 +260,12 @@ std::string report_html(const Report& raw, const std::string& out_dir) {
             const std::pair<std::string, std::string> figs[3] = {
                 {t.image_reference, "Reference"}, {t.image_student, "Yours"}, {t.image_diff, "Difference"}};
             for (const auto& [img, caption] : figs)
-                if (!img.empty())
-                    h << "<figure><img alt=\"" << caption << "\" src=\"" << data_uri(out_dir, img)
-                      << "\"><figcaption>" << caption << "</figcaption></figure>\n";
+                if (!img.empty()) {
+                    h << "<figure><img alt=\"" << caption << "\" src=\"";
+                    page += h.str(), h.str("");
+                    append_data_uri(page, out_dir, img);
+                    h << "\"><figcaption>" << caption << "</figcaption></figure>\n";
+                }
         }
         if (!t.renderer_student.empty() || !t.renderer_reference.empty())
             h << "<p class=\"renderer\">Rendered by: " << html_escape(rendered_by(t)) << "</p>\n";
@@ -268,7 +285,8 @@ std::string report_html(const Report& raw, const std::string& out_dir) {
          "document.querySelectorAll('img').forEach(function(i){if(i.complete&&i.naturalWidth>0)n++;else bad++;});"
          "document.body.setAttribute('data-images-loaded',n);document.body.setAttribute('data-images-broken',bad);});"
          "</script>\n</body></html>\n";
-    return h.str();
+    page += h.str();
+    return page;
 }
 
 }  // namespace grader
