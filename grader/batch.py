@@ -410,15 +410,22 @@ def cmd_grade(args):
         progress.student(s.id, ok, f"{fmt_score(done['score'])} / {fmt_score(done['max_score'])}"
                          + ("" if ok else f", {done['status']}: {done.get('why', '')}"))
     try:
-        # A regrade: first every student the stored runs hold whole, in one grader process
-        # (batch_stored.py); the summary once they are in.
-        if args.regrade and todo and os.environ.get("BUMPLAB_RUN_STORE") != "off":
-            todo = grade_stored(ctx, todo, jobs, finish_one, lambda s, make: take(s, make, False))
-            write_summary(ctx.out, students, title)
         with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
-            futures = submit_in_order(pool, ctx, todo)
+            futures, from_store = {}, set()
+            # A regrade: first every student the stored runs hold whole, in one grader process
+            # (batch_stored.py), each finished here on the pool; the others graded by a grader
+            # of their own beside it as soon as it leaves them; the summary once all are in.
+            if args.regrade and todo and os.environ.get("BUMPLAB_RUN_STORE") != "off":
+                def graded(s, make):
+                    from_store.add(s.id)
+                    futures[pool.submit(make)] = s
+                todo = grade_stored(ctx, todo, jobs, finish_one, graded,
+                                    lambda s, d: futures.update({pool.submit(grade_one, ctx, s, d): s}))
+            futures.update(submit_in_order(pool, ctx, todo))
             for fut in concurrent.futures.as_completed(futures):
-                take(futures[fut], fut.result)
+                take(futures[fut], fut.result, futures[fut].id not in from_store)
+        if from_store:
+            write_summary(ctx.out, students, title)
     except KeyboardInterrupt:
         progress.end()
         say("interrupted: the finished students are kept; run the same command again to go on")

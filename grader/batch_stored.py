@@ -21,10 +21,12 @@ from batch_files import remove_tree, write_atomic
 NOT_STORED = 4  # grade-stored's word for a student it left to a grader of its own
 
 
-def grade_stored(ctx, todo, jobs, finish, graded):
+def grade_stored(ctx, todo, jobs, finish, graded, left_out):
     """Grades the students of `todo` ((submission, digest) pairs) that the store holds whole:
     finish(ctx, sub, digest, tmp, rc, why) makes each one's folder complete, and graded(sub,
-    make) takes it (make() returns finish's (ready folder, done)). Returns the students left to a grader of their own."""
+    make) takes it (make() returns finish's (ready folder, done)); left_out(sub, digest) takes
+    each student it leaves to a grader of its own, as soon as it knows. Returns the students it
+    did not get to (it died)."""
     work = os.path.join(ctx.out, ".work")
     students, folders = [], []
     for sub, _ in todo:
@@ -54,12 +56,15 @@ def grade_stored(ctx, todo, jobs, finish, graded):
                 sub, digest = todo[k]
             except (ValueError, IndexError):
                 continue
-            if rc != NOT_STORED and k not in taken:
-                taken.add(k)
-                graded(sub, lambda: finish(ctx, sub, digest, folders[k], rc, None))
+            if k in taken:
+                continue
+            taken.add(k)
+            if rc == NOT_STORED:
+                left_out(sub, digest)
+            else:
+                graded(sub, lambda sub=sub, digest=digest, k=k, rc=rc: finish(ctx, sub, digest, folders[k], rc, None))
         p.wait()
     if not os.environ.get("BUMPLAB_KEEP_WORK"):
         remove_tree(scratch)
     os.remove(listing)
-    # Left: those it could not grade from the store, and any it did not get to (it died).
     return [todo[k] for k in range(len(todo)) if k not in taken]
