@@ -165,7 +165,14 @@ void store_results(Work& w, const std::string& key, const std::vector<TestResult
     for (const TestResult& r : results) {
         tests.push_back(result_to_json(r));
         for (const std::string* image : {&r.image_student, &r.image_reference, &r.image_diff})
-            if (!image->empty()) fs::copy_file(out / *image, made / "images" / fs::path(*image).filename(), ec);
+            if (!image->empty()) {
+                // Linked where it can be (the grader's own file; put() copies it into the store),
+                // else copied.
+                const fs::path to = made / "images" / fs::path(*image).filename();
+                std::error_code linked;
+                fs::create_hard_link(out / *image, to, linked);
+                if (linked) fs::copy_file(out / *image, to, ec);
+            }
     }
     if (!ec) {
         write_text(made / "results.json", json{{"tests", tests}}.dump() + "\n");
