@@ -173,7 +173,6 @@ std::vector<RubricTest> load_rubric(const Config& cfg, const LabInfo& lab);
 bool self_checkable(const RubricTest& t);
 
 struct Stage {
-    std::map<std::string, std::string> compile_error;  // lab folder -> message
     // lab folder -> the stub's given functions the submission changed ("main() in normalize.frag")
     std::map<std::string, std::vector<std::string>> given_changed;
     std::vector<std::string> ignored;
@@ -193,10 +192,15 @@ fs::path find_labs_root(const fs::path& submission);
 // which the student kit leaves out) are not among them: no lab header includes them.
 std::vector<std::string> compile_headers(const Config& cfg, const LabInfo& lab);
 
-// Stages the submission and compiles its labs, `jobs` at a time; with `want_identity`, asks
-// the renderer's identity (renderer_identity) beside the compiles.
-Stage stage_and_compile(Work& w, const std::vector<LabInfo>& labs, const fs::path& submission,
-                        const fs::path& work, int jobs, bool want_identity);
+// Stages the submission's files of `labs` into `work` (labs/NN-topic/, the given code's
+// changes, what was not taken). Then each lab is compiled (compile_staged_lab, the largest
+// sources first: compile_order), and graded once its compile and those of the labs it uses
+// have ended (grade() in grading_grade.cpp).
+Stage stage_submission(Work& w, const std::vector<LabInfo>& labs, const fs::path& submission, const fs::path& work);
+// Indexes into `labs`, the most bytes of staged .cpp first: the last compile to end is a short one.
+std::vector<std::size_t> compile_order(const std::vector<LabInfo>& labs, const fs::path& work);
+// The staged lab compiled in its jail into work/lib/liblabNN_code.so: "" or the compiler's words.
+std::string compile_staged_lab(Work& w, const LabInfo& lab, const fs::path& work);
 
 struct ProbeRun {
     bool ok = false;
@@ -252,6 +256,9 @@ struct ProbeStage {
 // K's input files in /bumplab/in/K and its run folder, the only one it writes, at
 // /bumplab/run/K. Nothing else of the build, the repository or the output.
 // The inputs of jobs from `gate` on are not put in the view yet (ProbeStage::gated_inputs).
+// The environment every probe gets besides its view's paths ("NAME=value"): Mesa's settings,
+// part of the reference cache's key (renderer_identity).
+const std::vector<const char*>& probe_settings();
 ProbeStage stage_probe(Work& w, const std::vector<ProbeJob>& jobs, std::size_t gate = SIZE_MAX);
 
 // "your code tried to run a program (execve): not allowed while grading", from the line

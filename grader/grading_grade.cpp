@@ -1,4 +1,9 @@
 #include "grader/grading.hpp"
+
+#include <atomic>
+#include <functional>
+#include <numeric>
+
 #include "grader/attribution.hpp"
 #include "grader/given_code.hpp"
 #include "grader/grading_reference.hpp"
@@ -50,9 +55,12 @@ namespace {
 // the report. The plan (run folders, views, waves, batches) is grading_plan.hpp's.
 class LabGrading {
 public:
+    // `tests`: the lab's rubric, as load_rubric read it; `compile_error`: its compile's words,
+    // "" when it compiled.
     LabGrading(Work& w, const Options& opt, const Stage& st, ReferenceRuns& ref, std::mutex& mutex, const LabInfo& lab,
-               int jobs, const fs::path& out)
-        : w(w), cfg(w.cfg), opt(opt), st(st), ref(ref), mutex(mutex), lab(lab), jobs(jobs), work(w.root), out(out) {}
+               std::vector<RubricTest> tests, std::string compile_error, int jobs, const fs::path& out)
+        : w(w), cfg(w.cfg), opt(opt), st(st), ref(ref), mutex(mutex), lab(lab), jobs(jobs), work(w.root), out(out),
+          tests(std::move(tests)), compile_error(std::move(compile_error)) {}
 
     std::vector<TestResult> grade();
 
@@ -68,6 +76,7 @@ private:
     const fs::path work, out;
 
     std::vector<RubricTest> tests;
+    const std::string compile_error;
     std::map<std::string, ProbeRun> student_runs, reference_runs;  // by test name
     std::vector<std::string> student_libs;
     // data_is_the_references, by test: the files are compared once (under `mutex`).
@@ -294,9 +303,9 @@ TestResult LabGrading::grade_test(const RubricTest& t) {
     // A lab that does not compile is not graded, the reference's runs of its shaders included
     // (student_files): one verdict for the whole lab's code.
     const bool runs_theirs = !by_reference || t.spec.at("case").contains("student_files");
-    if (st.compile_error.count(lab.folder) && runs_theirs) {
+    if (!compile_error.empty() && runs_theirs) {
         r.verdict = "compile error";
-        r.log = grader::head_tail(st.compile_error.at(lab.folder), 6000);
+        r.log = grader::head_tail(compile_error, 6000);
         r.diagnostics.push_back("your code for this lab does not compile; fix the first error shown");
         return r;
     }
@@ -378,7 +387,7 @@ std::vector<ProbeJob> LabGrading::make_batches(const std::vector<std::size_t>& t
         if (!missing.empty()) continue;
         // A test of a lab that did not compile gets no reference run either (grade_test
         // never asks for it: made here, it would be left in the cache as a .tmp folder).
-        if (st.compile_error.count(lab.folder) && !by_reference) continue;
+        if (!compile_error.empty() && !by_reference) continue;
         const auto ref_inputs = by_reference ? Inputs{} : inputs;
         // A reference run the cache lacks: made here unless another grading is making it
         // (claim), whose entry grade_test then waits for.
@@ -438,8 +447,6 @@ void LabGrading::run_wave(const std::vector<std::size_t>& todo, std::vector<Test
 }
 
 std::vector<TestResult> LabGrading::grade() {
-    for (const RubricTest& t : load_rubric(cfg, lab))
-        if (!opt.public_only || self_checkable(t)) tests.push_back(t);
     student_libs = {(work / "lib").string(), cfg.student_lib_dir};
     run_folder = run_folders(tests);
     views = group_views(tests, run_folder, w.settings.views);
@@ -476,6 +483,45 @@ std::vector<TestResult> LabGrading::grade() {
 
 }  // namespace
 
+// A grading's compiles and its labs' gradings, on `threads` threads (run_when_ready): the
+// renderer's identity first (a process of its own, asked once a grading) when `want_identity`,
+// then the compiles (the largest sources first: compile_order), then the labs' gradings, the
+// labs with most tests first (their gradings are the longest, so the last to end is a short
+// one). A lab is graded as soon as its own compile and those of the labs it uses have ended
+// (the probe loads their libraries), while the other labs still compile.
+void run_labs(Work& w, const std::vector<LabInfo>& labs, const std::vector<std::vector<RubricTest>>& rubrics, int threads,
+              bool want_identity, std::chrono::steady_clock::time_point start, const std::function<void(std::size_t)>& compile,
+              const std::function<void(std::size_t)>& grade_lab) {
+    const std::vector<std::size_t> compiles = compile_order(labs, w.root);
+    std::vector<std::size_t> gradings(labs.size());
+    std::iota(gradings.begin(), gradings.end(), 0);
+    std::stable_sort(gradings.begin(), gradings.end(),
+                     [&](std::size_t a, std::size_t b) { return rubrics[a].size() > rubrics[b].size(); });
+    const std::size_t first_compile = want_identity ? 1 : 0, first_grading = first_compile + labs.size();
+    std::vector<std::size_t> compile_task(labs.size());  // lab -> its compile's task
+    for (std::size_t k = 0; k < compiles.size(); ++k) compile_task[compiles[k]] = first_compile + k;
+    std::vector<std::vector<std::size_t>> after(first_grading + labs.size());
+    for (std::size_t k = 0; k < gradings.size(); ++k) {
+        const LabInfo& lab = labs[gradings[k]];
+        after[first_grading + k].push_back(compile_task[gradings[k]]);
+        for (const auto& u : lab.uses)
+            for (std::size_t j = 0; j < labs.size(); ++j)
+                if (labs[j].id == u) after[first_grading + k].push_back(compile_task[j]);
+    }
+    std::atomic<std::size_t> compiles_left{labs.size()};
+    if (labs.empty()) w.timings.add("compile", since(start));
+    run_when_ready(after.size(), after, threads, [&](std::size_t task) {
+        if (task < first_compile) {
+            renderer_identity(w);
+        } else if (task < first_grading) {
+            compile(compiles[task - first_compile]);
+            if (--compiles_left == 0) w.timings.add("compile", since(start));  // staging and every compile
+        } else {
+            grade_lab(gradings[task - first_grading]);
+        }
+    });
+}
+
 grader::Report grade(Work& w, const Options& opt) {
     const Config& cfg = w.cfg;
     const auto start = std::chrono::steady_clock::now();
@@ -487,9 +533,7 @@ grader::Report grade(Work& w, const Options& opt) {
     std::vector<LabInfo> labs;
     for (const auto& lab : cfg.labs)
         if (selected(opt, lab)) labs.push_back(lab);
-    const Stage st = stage_and_compile(w, labs, fs::absolute(opt.submission), w.root, std::max(1, opt.jobs),
-                                       opt.shipped_reference.empty());
-    w.timings.add("compile", since(start));
+    const Stage st = stage_submission(w, labs, fs::absolute(opt.submission), w.root);
     report.ignored_files = st.ignored;
     if (st.taken == 0 && !opt.public_only) {
         const std::string note = "The submission holds none of the files the labs ask for (labs/NN-topic/..., "
@@ -510,15 +554,23 @@ grader::Report grade(Work& w, const Options& opt) {
     std::mutex mutex;  // guards the maps of finished runs of every lab
     // Labs are graded side by side (up to `jobs` at once, each with its share of the jobs):
     // a lab's later waves often hold a case or two, and another lab's cases fill the gap.
-    // The compiles are all done, so a lab that uses another's library finds it.
     const int lab_threads = std::max(1, std::min<int>(std::max(1, opt.jobs), int(labs.size())));
     const int jobs = std::max(1, std::max(1, opt.jobs) / lab_threads);
+    std::vector<std::vector<RubricTest>> rubrics;
+    for (const LabInfo& lab : labs) {
+        rubrics.emplace_back();
+        for (const RubricTest& t : load_rubric(cfg, lab))
+            if (!opt.public_only || self_checkable(t)) rubrics.back().push_back(t);
+    }
+    std::vector<std::string> compile_errors(labs.size());
     std::vector<std::vector<grader::TestResult>> lab_results(labs.size());
-    parallel_for(labs.size(), lab_threads, [&](std::size_t k) {
-        const auto lab_start = std::chrono::steady_clock::now();
-        lab_results[k] = LabGrading(w, opt, st, ref, mutex, labs[k], jobs, out).grade();
-        w.timings.add("lab " + labs[k].id, since(lab_start));
-    });
+    run_labs(w, labs, rubrics, std::max(1, opt.jobs), opt.shipped_reference.empty(), start,
+             [&](std::size_t k) { compile_errors[k] = compile_staged_lab(w, labs[k], w.root); },
+             [&](std::size_t k) {
+                 const auto lab_start = std::chrono::steady_clock::now();
+                 lab_results[k] = LabGrading(w, opt, st, ref, mutex, labs[k], rubrics[k], compile_errors[k], jobs, out).grade();
+                 w.timings.add("lab " + labs[k].id, since(lab_start));
+             });
     for (auto& results : lab_results)
         for (auto& r : results) report.tests.push_back(std::move(r));
     report.renderers = grader::renderer_lines(report.tests);

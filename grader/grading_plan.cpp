@@ -2,6 +2,12 @@
 #include "grader/grading_plan.hpp"
 
 #include <algorithm>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <stdexcept>
+
+#include "framework/parallel.hpp"
 
 namespace grader {
 
@@ -98,6 +104,49 @@ std::vector<DealtBatch> deal(std::size_t size, std::size_t gated, int jobs) {
         for (std::size_t k = b; k < gated; k += n) out[b].gated.push_back(k);
     }
     return out;
+}
+
+void run_when_ready(std::size_t n, const std::vector<std::vector<std::size_t>>& after, int threads,
+                    const std::function<void(std::size_t)>& body) {
+    for (std::size_t i = 0; i < n && i < after.size(); ++i)
+        for (std::size_t k : after[i])
+            if (k >= i) throw std::invalid_argument("run_when_ready: task " + std::to_string(i) + " waits for task " + std::to_string(k) + ", not an earlier one");
+    std::mutex mutex;
+    std::condition_variable ended;
+    std::vector<char> started(n, 0), done(n, 0);
+    std::size_t failed = n;
+    std::exception_ptr failure;
+    const auto ready = [&](std::size_t i) {
+        if (i >= after.size()) return true;
+        return std::all_of(after[i].begin(), after[i].end(), [&](std::size_t k) { return done[k] != 0; });
+    };
+    bumplab::parallel_for(std::size_t(std::max(1, threads)), unsigned(std::max(1, threads)), [&](std::size_t, std::size_t) {
+        std::unique_lock<std::mutex> lock(mutex);
+        for (;;) {
+            std::size_t next = n;
+            bool left = false;
+            for (std::size_t i = 0; i < n && next == n; ++i)
+                if (!started[i]) left = true, next = ready(i) ? i : n;
+            if (!left) return;
+            if (next == n) {  // every task left waits for one that runs now
+                ended.wait(lock);
+                continue;
+            }
+            started[next] = 1;
+            lock.unlock();
+            std::exception_ptr e;
+            try {
+                body(next);
+            } catch (...) {
+                e = std::current_exception();
+            }
+            lock.lock();
+            done[next] = 1;
+            if (e && next < failed) failed = next, failure = e;
+            ended.notify_all();
+        }
+    });
+    if (failure) std::rethrow_exception(failure);
 }
 
 }  // namespace grader

@@ -10,6 +10,7 @@
 //   for (const auto& b : grader::deal(jobs.size(), gated.size(), 2)) ...  // two batches
 #pragma once
 #include <cstddef>
+#include <functional>
 #include <map>
 #include <set>
 #include <string>
@@ -71,5 +72,15 @@ struct DealtBatch {
     std::vector<std::size_t> gated;  // indexes of the gated ones, behind the gate
 };
 std::vector<DealtBatch> deal(std::size_t size, std::size_t gated, int jobs);
+
+// Tasks 0..n-1 on `threads` threads (bumplab::parallel_for's), each started once every task
+// in its `after` list has ended: a free thread takes the lowest-numbered task that is ready,
+// so the order of the list is the order of preference. A task may wait only for tasks before
+// it (else std::invalid_argument, before any runs). A task that throws ends like any other
+// (its dependants still run); the exception of the lowest-numbered one that threw is rethrown
+// once all have ended. grade() runs a grading's compiles and its labs' gradings this way: a lab
+// is graded while the other labs still compile.
+void run_when_ready(std::size_t n, const std::vector<std::vector<std::size_t>>& after, int threads,
+                    const std::function<void(std::size_t)>& body);
 
 }  // namespace grader

@@ -2,6 +2,13 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
 #include "grader/grading_plan.hpp"
 
 using nlohmann::json;
@@ -102,4 +109,58 @@ TEST_CASE("deal: round robin into at most `jobs` batches, the gated cases behind
     CHECK(grader::deal(3, 0, 0).size() == 1);  // at least one batch
     CHECK(grader::deal(0, 0, 2).empty());
     CHECK(grader::deal(1, 0, 8).size() == 1);  // no empty batch
+}
+
+TEST_CASE("run_when_ready: each task after its prerequisites, the lowest ready one first") {
+    // Two threads; task 2 waits for 0, task 3 for 1: 3 may start before 2 ends, never before 1.
+    std::mutex m;
+    std::vector<std::string> log;
+    auto note = [&](const std::string& s) {
+        std::lock_guard<std::mutex> lock(m);
+        log.push_back(s);
+    };
+    grader::run_when_ready(4, {{}, {}, {0}, {1}}, 2, [&](std::size_t k) {
+        note("start " + std::to_string(k));
+        note("end " + std::to_string(k));
+    });
+    auto at = [&](const std::string& s) { return std::find(log.begin(), log.end(), s) - log.begin(); };
+    REQUIRE(log.size() == 8);
+    CHECK(at("end 0") < at("start 2"));
+    CHECK(at("end 1") < at("start 3"));
+
+    // One thread: the order of the list, but a task waits for its prerequisite.
+    log.clear();
+    grader::run_when_ready(3, {{}, {}, {0, 1}}, 1, [&](std::size_t k) { note(std::to_string(k)); });
+    CHECK(log == std::vector<std::string>{"0", "1", "2"});
+
+    // A task given while another thread is blocked on its prerequisite: the free thread takes
+    // the ready task further down the list instead of waiting (the labs graded while a compile
+    // goes on).
+    log.clear();
+    std::atomic<bool> slow_may_end{false};
+    grader::run_when_ready(4, {{}, {}, {0}, {1}}, 2, [&](std::size_t k) {
+        if (k == 0)
+            while (!slow_may_end) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        if (k == 3) slow_may_end = true;  // reached only if 3 ran while 0 had not ended
+        note(std::to_string(k));
+    });
+    CHECK(at("3") < at("0"));
+    CHECK(at("0") < at("2"));
+}
+
+TEST_CASE("run_when_ready: a task that throws ends; its dependants run; the lowest exception is rethrown") {
+    std::vector<int> ran(3, 0);
+    CHECK_THROWS_WITH(grader::run_when_ready(3, {{}, {0}, {}}, 2,
+                                             [&](std::size_t k) {
+                                                 ran[k] = 1;
+                                                 if (k != 1) throw std::runtime_error("task " + std::to_string(k));
+                                             }),
+                      "task 0");
+    CHECK(ran == std::vector<int>{1, 1, 1});
+    // A prerequisite that comes later could never end first: refused before anything runs.
+    CHECK_THROWS_AS(grader::run_when_ready(2, {{1}, {}}, 2, [&](std::size_t) { ran[0] = 5; }), std::invalid_argument);
+    CHECK(ran[0] == 1);
+    int count = 0;
+    grader::run_when_ready(0, {}, 2, [&](std::size_t) { ++count; });  // nothing to do
+    CHECK(count == 0);
 }

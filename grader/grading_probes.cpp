@@ -28,6 +28,27 @@ std::vector<std::string> scene_files(const fs::path& dir) {
     return out;
 }
 
+const std::vector<const char*>& probe_settings() {
+    static const std::vector<const char*> settings = {
+        "LD_BIND_NOW=1",
+        // One rasterizer thread: the pictures are the same with more (calibrate), and the
+        // grading's own jobs keep the cores busy.
+        "LP_NUM_THREADS=1",
+        // No shader cache: Mesa would keep one in $HOME/.cache, and a cache that one run
+        // writes and another reads is a way for student code to change the reference's
+        // pictures (a batch's cases share one of the batch's own: probe_main.cpp).
+        "MESA_SHADER_CACHE_DISABLE=true",
+        // llvmpipe without LLVM's optimization passes (Mesa's GALLIVM_PERF=nopt, "to speed up
+        // shader compilation"): a probe's shaders are small and its pictures at most 512 x
+        // 512, so compiling them was most of a render's CPU (LLVM: 1.0 s of a full grading's
+        // 4.3 s). The passes keep IEEE arithmetic (no fast-math), so the pictures are the same
+        // bytes: measured on every render of the corpus and the solutions (docs/performance.md).
+        // Other drivers ignore it.
+        "GALLIVM_PERF=nopt",
+    };
+    return settings;
+}
+
 ProbeStage stage_probe(Work& w, const std::vector<ProbeJob>& jobs, std::size_t gate) {
     const Config& cfg = w.cfg;
     const ProbeJob& first = jobs.front();
@@ -98,10 +119,8 @@ ProbeStage stage_probe(Work& w, const std::vector<ProbeJob>& jobs, std::size_t g
         st.dirs.push_back(run);
         st.untrusted = st.untrusted || job.untrusted;
     }
-    // No shader cache: Mesa would keep one in $HOME/.cache, and a cache that one run writes
-    // and another reads is a way for student code to change the reference's pictures.
-    st.env = {"LD_LIBRARY_PATH=" + v.at("lib"), "BUMPLAB_SCENES=" + v.at("scenes"), "LD_BIND_NOW=1", "LP_NUM_THREADS=1",
-              "MESA_SHADER_CACHE_DISABLE=true"};
+    st.env = {"LD_LIBRARY_PATH=" + v.at("lib"), "BUMPLAB_SCENES=" + v.at("scenes")};
+    for (const char* e : probe_settings()) st.env.push_back(e);
     st.env.insert(st.env.end(), first.extra_env.begin(), first.extra_env.end());  // later entries win
     return st;
 }
@@ -208,7 +227,7 @@ ProbeRun run_probe(Work& w, const ProbeJob& job, const Prefetched* done) {
 ProbeRun run_probe(Work& w, const LabInfo& lab, const json& case_spec, const std::string& lab_dir,
                    const std::vector<std::string>& lib_dirs, const std::map<std::string, std::string>& inputs,
                    const fs::path& dir, const std::vector<std::string>& extra_env) {
-    return run_probe(w, ProbeJob{&lab, case_spec, lab_dir, lib_dirs, inputs, dir, extra_env});
+    return run_probe(w, ProbeJob{&lab, case_spec, lab_dir, lib_dirs, inputs, dir, extra_env, false, {}});
 }
 
 namespace {
@@ -362,7 +381,9 @@ std::string renderer_identity(Work& w) {
     child.untrusted = false;
     const grader::RunResult r = w.sandbox.run(child);
     fs::remove_all(tmp);
+    // The reference cache's key holds it: the probes' settings too, which a picture may depend on.
     w.renderer = r.output;
+    for (const char* e : probe_settings()) w.renderer += std::string("\n") + e;
     return w.renderer;
 }
 

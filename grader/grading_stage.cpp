@@ -201,34 +201,25 @@ std::string compile_lab(Work& w, const LabInfo& lab, const fs::path& work, const
         fs::rename(build_dir / library, work / "lib" / library, ec);
         return "";
     }
-    return r.verdict == grader::Verdict::failed_exit ? r.output
-                                                      : "the compiler " + grader::describe(r, compile_limits) + "\n" + r.output;
+    // Never "": that is a lab that compiled.
+    if (r.verdict == grader::Verdict::failed_exit)
+        return !r.output.empty() ? r.output : "the compiler failed (exit " + std::to_string(r.exit_code) + ") and said nothing";
+    return "the compiler " + grader::describe(r, compile_limits) + "\n" + r.output;
 }
 
 }  // namespace
 
-Stage stage_and_compile(Work& w, const std::vector<LabInfo>& labs, const fs::path& submission,
-                        const fs::path& work, int jobs, bool want_identity) {
+Stage stage_submission(Work& w, const std::vector<LabInfo>& labs, const fs::path& submission, const fs::path& work) {
     const Config& cfg = w.cfg;
     Stage st;
     const fs::path root = find_labs_root(submission);
     const std::string prefix = root != submission ? "labs/" : "";
     st.ignored = ignored_files(cfg, root, submission);
     stage_files(cfg, labs, root, work, prefix, st);
-    grader::Limits compile_limits;
-    compile_limits.cpu_seconds = 60;
-    compile_limits.wall_seconds = 120;
-    compile_limits.address_space_bytes = 4LL << 30;
-    std::mutex mutex;
-    auto compile = [&](const LabInfo& lab) {
-        const std::string error = compile_lab(w, lab, work, compile_limits);
-        if (error.empty()) return;
-        std::lock_guard<std::mutex> lock(mutex);
-        st.compile_error[lab.folder] = error;
-    };
-    // Labs compile independently (a lab's library finds the labs it uses when it is loaded),
-    // the largest sources first, so that the last compile to end is a short one; the
-    // renderer's identity (a process of its own, asked once a grading) goes beside them.
+    return st;
+}
+
+std::vector<std::size_t> compile_order(const std::vector<LabInfo>& labs, const fs::path& work) {
     std::error_code ec;
     std::vector<std::pair<std::uintmax_t, std::size_t>> order;  // (bytes of .cpp, lab)
     for (std::size_t k = 0; k < labs.size(); ++k) {
@@ -238,12 +229,17 @@ Stage stage_and_compile(Work& w, const std::vector<LabInfo>& labs, const fs::pat
         order.push_back({bytes, k});
     }
     std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
-    const std::size_t tasks = labs.size() + (want_identity ? 1 : 0);
-    parallel_for(tasks, jobs, [&](std::size_t k) {
-        if (k < labs.size()) compile(labs[order[k].second]);
-        else renderer_identity(w);
-    });
-    return st;
+    std::vector<std::size_t> out;
+    for (const auto& o : order) out.push_back(o.second);
+    return out;
+}
+
+std::string compile_staged_lab(Work& w, const LabInfo& lab, const fs::path& work) {
+    grader::Limits limits;
+    limits.cpu_seconds = 60;
+    limits.wall_seconds = 120;
+    limits.address_space_bytes = 4LL << 30;
+    return compile_lab(w, lab, work, limits);
 }
 
 // --- running probes --------------------------------------------------------------------------

@@ -75,7 +75,7 @@ PROBE = SYSTEM + [
     r"/bumplab/in(/\d+(/[a-z_]+\.[a-z0-9]+)?)?",
     r"/bumplab/run", r"/bumplab/run/\d+", r"/bumplab/run/\d+/(case\.json|census\.txt|log\.txt|status\.json|out(/[a-z_.0-9]+)?)",
 ]
-# The compile of lab 05 (grading_stage.cpp, stage_and_compile and compile_headers).
+# The compile of lab 05 (grading_stage.cpp, compile_staged_lab and compile_headers).
 COMPILE = SYSTEM + [
     r"/bumplab", r"/bumplab/src", r"/bumplab/src/(framework|scenes|scenes/05-lengyel)",
     r"/bumplab/src/framework/(error|mesh|image)\.hpp", r"/bumplab/src/scenes/05-lengyel/lab05\.hpp",
