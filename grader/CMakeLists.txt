@@ -67,7 +67,7 @@ target_link_libraries(bumplab_probe PUBLIC bumplab_gl nlohmann_json::nlohmann_js
 target_include_directories(bumplab_probe PUBLIC ${CMAKE_SOURCE_DIR})
 set_target_properties(bumplab_probe PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-add_executable(bumplab_grader grader_main.cpp grading_config.cpp grading_settings.cpp rubric_schema.cpp grading_stage.cpp grading_plan.cpp grading_probes.cpp grading_score.cpp grading_reference.cpp grading_grade.cpp outputs.cpp ${untrusted_sources} metrics.cpp metrics_geometry.cpp metrics_tangents.cpp report.cpp attribution.cpp given_code.cpp)
+add_executable(bumplab_grader grader_main.cpp grading_config.cpp grading_settings.cpp rubric_schema.cpp grading_stage.cpp grading_plan.cpp grading_probes.cpp grading_score.cpp grading_reference.cpp grading_grade.cpp grading_calibrate.cpp outputs.cpp ${untrusted_sources} metrics.cpp metrics_geometry.cpp metrics_tangents.cpp report.cpp attribution.cpp given_code.cpp)
 target_link_libraries(bumplab_grader PRIVATE bumplab_isolation bumplab_core bumplab_meshio nlohmann_json::nlohmann_json PkgConfig::STB)
 target_compile_options(bumplab_grader PRIVATE -Wall -Wextra)
 

@@ -88,7 +88,8 @@ COMPILE = SYSTEM + [
 # or the compile (grading_stage.cpp, private_tmp).
 # PWD: bubblewrap sets it to the working folder (a place in /bumplab); a shell sets its own.
 ENV = {"PATH", "LANG", "HOME", "TMPDIR", "PWD", "BUMPLAB_BACKEND", "BUMPLAB_EGL_PLATFORM", "GALLIUM_DRIVER"}
-ENV_PROBE = ENV | {"LD_LIBRARY_PATH", "BUMPLAB_SCENES", "LD_BIND_NOW", "LP_NUM_THREADS", "MESA_SHADER_CACHE_DISABLE"}
+ENV_PROBE = ENV | {"LD_LIBRARY_PATH", "BUMPLAB_SCENES", "LD_BIND_NOW", "LP_NUM_THREADS", "MESA_SHADER_CACHE_DISABLE",
+                   "GALLIVM_PERF"}
 ENV_COMPILE = ENV | {"OLDPWD"}
 
 
