@@ -77,22 +77,23 @@ std::vector<const LabInfo*> with_uses(const Config& cfg, const LabInfo& lab) {
 
 }  // namespace
 
-std::string lab_key(Work& w, const LabInfo& lab, const std::vector<RubricTest>& tests, const Stage& st) {
+std::string lab_key(Work& w, const LabInfo& lab, const std::vector<RubricTest>& tests, const std::string& compile_error) {
     if (!w.store->enabled()) return "";
     const Config& cfg = w.cfg;
     const Settings& s = w.settings;
-    KeyBuilder k("bumplab-lab-2");
+    KeyBuilder k("bumplab-lab-3");
     k.add("grader", grader_identity(w)).add("renderer", renderer_identity(w)).add("build", build_identity(w, lab));
     k.add("sandbox", w.sandbox.kind()).add("views", s.views ? "1" : "0");
     k.add("limits", std::to_string(s.probe_cpu) + " " + std::to_string(s.probe_wall) + " " + std::to_string(s.probe_memory_mib));
     for (const RubricTest& t : tests) k.add("test", t.spec.dump());
+    // The lab's compile's words; a lab it uses by its library (the submission's where it
+    // compiled, else the stub's), which is all of that compile its runs see.
+    k.add("compile", compile_error.empty() ? std::string("ok") : "error " + compile_error);
     for (const LabInfo* l : with_uses(cfg, lab)) {
-        const auto error = st.compile_error.find(l->folder);
-        k.add("compile " + l->folder, error == st.compile_error.end() ? std::string("ok") : "error " + error->second);
         const std::string name = "liblab" + l->id + "_code.so";
         for (const fs::path& dir : {w.root / "lib", fs::path(cfg.student_lib_dir)})
             if (fs::is_regular_file(dir / name)) {
-                k.add("library " + name, file_digest(w, dir / name));
+                k.add("library " + name, std::string(dir == w.root / "lib" ? "submission " : "stub ") + file_digest(w, dir / name));
                 break;
             }
         for (const auto& f : l->files) {
