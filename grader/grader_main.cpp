@@ -153,6 +153,16 @@ void prepare_grade(Work& w, Options& opt, const std::string& given) {
                              "give the submission's folder (holding labs/ or the lab folders), or a .zip / .tar.gz of it");
 }
 
+// The reports of a grading in `out`, and its summary said on `say`. results.json last: it is
+// what Gradescope and grade-batch read, so it exists only when the report beside it was
+// written in full.
+void write_reports(const grader::Report& report, const fs::path& out, std::ostream& say) {
+    write_text(out / "report.html", grader::report_html(report, out.string()));
+    write_text(out / "results.json", grader::results_json(report));
+    say << grader::summary_text(report);
+    say << "report: " << (out / "report.html").string() << "\n";
+}
+
 // grade-stored's word for a submission that needs a compile or a probe run (struct Work), or
 // an archive's unpacking.
 constexpr int kNotStored = 4;

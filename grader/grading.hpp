@@ -380,8 +380,6 @@ bool selected(const Options& o, const LabInfo& lab);
 
 grader::Report grade(Work& w, const Options& opt);
 
-void write_reports(const grader::Report& report, const fs::path& out, std::ostream& say = std::cout);
-
 
 // Measures what the render thresholds must absorb: each render test's reference against the
 // same reference drawn with other llvmpipe thread counts and with softpipe (another

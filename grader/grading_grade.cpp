@@ -591,13 +591,4 @@ grader::Report grade(Work& w, const Options& opt) {
     return report;
 }
 
-void write_reports(const grader::Report& report, const fs::path& out, std::ostream& say) {
-    // results.json last: it is what Gradescope and grade-batch read, so it exists only when
-    // the report beside it was written in full.
-    write_text(out / "report.html", grader::report_html(report, out.string()));
-    write_text(out / "results.json", grader::results_json(report));
-    say << grader::summary_text(report);
-    say << "report: " << (out / "report.html").string() << "\n";
-}
-
 }  // namespace grader
