@@ -97,7 +97,7 @@ namespace {
 const char* const kRubricHint = "fix the rubric file (docs/grader.md, \"Rubrics\", lists the keys)";
 
 // A rubric's tests from its file's bytes, checked (load_rubric).
-std::vector<RubricTest> rubric_from(const Config& cfg, const LabInfo& lab, const fs::path& path, const std::string& text) {
+std::vector<RubricTest> rubric_from(const LabInfo& lab, const fs::path& path, const std::string& text) {
     const std::string hint = kRubricHint;
     json j;
     try {
@@ -207,7 +207,7 @@ std::vector<RubricTest> load_rubric(const Config& cfg, const LabInfo& lab) {
         std::lock_guard<std::mutex> lock(mutex);
         if (const auto it = known.find(name); it != known.end() && it->second.first == text) return it->second.second;
     }
-    std::vector<RubricTest> tests = rubric_from(cfg, lab, path, text);
+    std::vector<RubricTest> tests = rubric_from(lab, path, text);
     std::lock_guard<std::mutex> lock(mutex);
     known[name] = {text, tests};
     return tests;
