@@ -35,6 +35,9 @@ import operators  # noqa: E402
 
 SAMPLE_EVERY = 32      # about 30 of the campaign's mutants (README.md, "The sample")
 BIG_KILL = 0.05        # a kill "weighs the mistake" when it loses at least 5% of its lab
+# A mutant is graded once: nothing of it is stored for a regrade (docs/grader.md, "Stored
+# runs"), which would fill the build's store with a thousand gradings that no one regrades.
+NO_STORE = dict(os.environ, BUMPLAB_RUN_STORE="off")
 GRADE_TIMEOUT = 600    # seconds for one grading (the probes have their own limits inside)
 SOURCES = (".cpp", ".frag", ".vert")
 TASK_ID = re.compile(r"L(\d\d)\.T(\d+)")
@@ -262,7 +265,7 @@ def grade(m, build, tmp_root):
         for attempt in range(3):
             shutil.rmtree(out, ignore_errors=True)
             try:
-                run = subprocess.run(cmd, capture_output=True, timeout=GRADE_TIMEOUT)
+                run = subprocess.run(cmd, capture_output=True, timeout=GRADE_TIMEOUT, env=NO_STORE)
                 code = run.returncode
             except subprocess.TimeoutExpired:
                 code = None
@@ -599,7 +602,8 @@ def main():
             shutil.copytree(os.path.join(ROOT, "solutions", folder), stage)
             warm = subprocess.run([grader, "--config", os.path.join(args.build, "grader", "config.json"), "grade",
                             os.path.join(tmp_root, "warm"), "--out", os.path.join(tmp_root, "warm-out-" + folder[:2]),
-                            "--labs", folder[:2], "--jobs", str(max(1, args.jobs))], capture_output=True, timeout=GRADE_TIMEOUT)
+                            "--labs", folder[:2], "--jobs", str(max(1, args.jobs))], capture_output=True, timeout=GRADE_TIMEOUT,
+                            env=NO_STORE)
             if warm.returncode not in (0, 3):
                 print(f"mutants: the grader cannot grade the solutions of {folder} (exit {warm.returncode}): "
                       f"{warm.stderr.decode('utf-8', 'replace').strip()[-600:]}", file=sys.stderr)
