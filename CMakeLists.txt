@@ -53,22 +53,28 @@ endif()
 # packages, or another system's (cmake/Dependencies.cmake).
 find_package(PkgConfig)
 include(cmake/Dependencies.cmake)
-# The grader is Linux's (POSIX throughout: O_PATH readers, fork, rlimits). On Windows and macOS
-# the build is the student's part: the framework, the labs, their demos and tests.
-# -DBUMPLAB_WITH_GRADER=OFF leaves it out on Linux too (tools/macos-profile-check).
-if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
-  option(BUMPLAB_WITH_GRADER "build the grader (Linux only)" ON)
+# The grader: on Linux with its jail; on Windows (MinGW-w64's g++: MSYS2's, or Debian's across)
+# without it, for the self-check of the student's own code (the direct sandbox; each lab's code
+# a DLL that its probe loads: docs/platforms.md). On macOS the build is the student's part: the
+# framework, the labs, their demos and tests. -DBUMPLAB_WITH_GRADER=OFF leaves it out anywhere
+# (tools/macos-profile-check).
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux" OR MINGW)
+  option(BUMPLAB_WITH_GRADER "build the grader (Linux; Windows with MinGW-w64, without the jail)" ON)
 else()
   set(BUMPLAB_WITH_GRADER OFF)
 endif()
 if(NOT BUMPLAB_WITH_GRADER)
-  message(STATUS "${CMAKE_SYSTEM_NAME}: the student's part only (the grader and its jail are Linux's)")
+  message(STATUS "${CMAKE_SYSTEM_NAME}: the student's part only (the grader is Linux's and MinGW-w64's)")
+endif()
+set(bumplab_sandbox_default OFF)
+if(BUMPLAB_WITH_GRADER AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  set(bumplab_sandbox_default ON)
 endif()
 # The grader's Linux sandbox (grader/isolation/: bubblewrap, uids of children, the probes'
 # system call filter with libseccomp), on by default with the grader. Off, the grader runs its
 # children directly (the self-check of a student's own code; docs/grader.md, "The sandbox"),
 # and the framework, the labs, the scenes and their tests need none of it.
-option(BUMPLAB_LINUX_SANDBOX "the grader's Linux sandbox (bubblewrap, libseccomp)" ${BUMPLAB_WITH_GRADER})
+option(BUMPLAB_LINUX_SANDBOX "the grader's Linux sandbox (bubblewrap, libseccomp)" ${bumplab_sandbox_default})
 if(BUMPLAB_LINUX_SANDBOX)
   if(NOT CMAKE_SYSTEM_NAME STREQUAL "Linux")
     message(FATAL_ERROR "BUMPLAB_LINUX_SANDBOX=ON needs Linux; configure with -DBUMPLAB_LINUX_SANDBOX=OFF")
@@ -131,8 +137,8 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/tangents/CMakeLists.txt)
   add_subdirectory(tangents)
 endif()
 add_subdirectory(scenes)
-# On Windows the grader's parts that build there so far (its runner of children and its
-# readers, with their tests: grader/CMakeLists.txt), not the grader itself.
+# Elsewhere on Windows (Visual Studio's compiler) the grader's runner of children and its readers,
+# with their tests (grader/CMakeLists.txt), not the grader itself.
 if(BUMPLAB_WITH_GRADER OR WIN32)
   add_subdirectory(grader)
 endif()

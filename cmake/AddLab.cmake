@@ -125,6 +125,17 @@ function(add_lab folder)
   endif()
 endfunction()
 
+# MinGW-w64: a DLL with its C++ runtime (libstdc++, libgcc, winpthread) linked in, as the
+# programs are (tools/windows/mingw-w64-x86_64.cmake), so that it loads from any folder without
+# MinGW's DLLs on PATH; the grader's compiles of the lab's code do the same (grader/CMakeLists.txt).
+# --exclude-libs: a DLL exports its own functions only, not those of the static libraries in it
+# (the framework's core, which the probe's DLL has a copy of too).
+function(bumplab_static_runtime target)
+  if(MINGW)
+    target_link_options(${target} PRIVATE -static -Wl,--exclude-libs,ALL)
+  endif()
+endfunction()
+
 # The probe host of one lab and the lab's code as shared libraries, one per tree.
 function(bumplab_add_probe folder nn student_cpp probe_sources uses trees)
   set(id lab${nn})
@@ -144,9 +155,14 @@ function(bumplab_add_probe folder nn student_cpp probe_sources uses trees)
       target_link_libraries(${id}_${tree}_shared PRIVATE lab${used}_${tree}_shared)
     endforeach()
     target_link_libraries(${id}_${tree}_shared PRIVATE bumplab_core)
+    # On Windows a DLL is a "runtime" file (its import library, liblabNN_code.dll.a, an
+    # "archive" one): both in the same folder.
     set_target_properties(${id}_${tree}_shared PROPERTIES
       OUTPUT_NAME ${id}_code
-      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/grader/lib/${tree})
+      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/grader/lib/${tree}
+      RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/grader/lib/${tree}
+      ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/grader/lib/${tree})
+    bumplab_static_runtime(${id}_${tree}_shared)
   endforeach()
   # The probe in two parts (grader/probe_launcher.cpp says why): the library that holds the
   # probe's cases, the scene and the framework, and needs the lab's code (liblabNN_probe.so),
@@ -166,10 +182,15 @@ function(bumplab_add_probe folder nn student_cpp probe_sources uses trees)
   bumplab_build_paths(${id}_probe_lib SCENE_DIR "${scene_dir}")  # COMMON_DIR: the scene's objects
   # No run path: the grader says where the lab's library is (LD_LIBRARY_PATH), and a probe
   # started without it fails at once instead of quietly loading the stubs.
+  # (On Windows the grader names the folder in BUMPLAB_PROBE_LIBRARIES, and the lab's DLL is
+  # looked for beside the probe's: grader/probe_launcher.cpp.)
   set_target_properties(${id}_probe_lib PROPERTIES SKIP_BUILD_RPATH ON OUTPUT_NAME ${id}_probe
-    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/grader/lib/probe)
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/grader/lib/probe
+    RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/grader/lib/probe
+    ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/grader/lib/probe)
+  bumplab_static_runtime(${id}_probe_lib)
   add_executable(${id}_probe ${CMAKE_SOURCE_DIR}/grader/probe_launcher.cpp)
-  target_compile_definitions(${id}_probe PRIVATE BUMPLAB_PROBE_LIBRARY="lib${id}_probe.so")
+  target_compile_definitions(${id}_probe PRIVATE BUMPLAB_PROBE_LIBRARY="$<TARGET_FILE_NAME:${id}_probe_lib>")
   target_link_libraries(${id}_probe PRIVATE bumplab_probe_filter ${CMAKE_DL_LIBS})  # grader/CMakeLists.txt
   target_compile_options(${id}_probe PRIVATE -Wall -Wextra)
   add_dependencies(${id}_probe ${id}_probe_lib)

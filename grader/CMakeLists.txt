@@ -1,5 +1,8 @@
 # The grader: the probe library every lab's probe links, and the grader executable.
 find_package(nlohmann_json 3 REQUIRED)
+if(WIN32)
+  add_compile_definitions(_USE_MATH_DEFINES)  # M_PI, which glibc's <cmath> has without it
+endif()
 
 # Isolation (isolation/isolation.hpp): how the grader runs a child it does not trust, in one
 # library; the rest of the grader knows only its API. The direct sandbox everywhere, the Linux
@@ -121,11 +124,30 @@ endif()
 
 # The precompiled header for the compiles of a submission (grader/student_pch.hpp): built
 # with the same compiler and the flags grading_stage.cpp's compile uses, or GCC ignores it.
+# (-fPIC: on Linux; a Windows DLL needs none, grading_stage.cpp's kCompileFlags.)
 set(pch_dir ${CMAKE_BINARY_DIR}/grader/pch)
+set(student_pic -fPIC)
+if(WIN32)
+  set(student_pic "")
+endif()
+# GLM where the compiler does not look by itself (a prefix of cross-built libraries: not
+# /usr/include, nor MSYS2's own include folder): given to the precompiled header and to every
+# compile of a submission (system_include_dirs).
+set(student_system_includes "")
+get_target_property(glm_includes glm::glm INTERFACE_INCLUDE_DIRECTORIES)
+foreach(dir ${glm_includes})
+  if(NOT dir STREQUAL "/usr/include" AND NOT dir IN_LIST CMAKE_CXX_IMPLICIT_INCLUDE_DIRECTORIES)
+    list(APPEND student_system_includes ${dir})
+  endif()
+endforeach()
+list(TRANSFORM student_system_includes PREPEND "-isystem" OUTPUT_VARIABLE student_isystem)
+list(TRANSFORM student_isystem PREPEND "\"" OUTPUT_VARIABLE student_isystem_json)
+list(TRANSFORM student_isystem_json APPEND "\"")
+list(JOIN student_isystem_json ", " student_isystem_json)
 add_custom_command(OUTPUT ${pch_dir}/student_pch.hpp.gch
   COMMAND ${CMAKE_COMMAND} -E make_directory ${pch_dir}
   COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/student_pch.hpp ${pch_dir}/student_pch.hpp
-  COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -O1 -D_GLIBCXX_ASSERTIONS -fPIC -I${CMAKE_SOURCE_DIR} -I${CMAKE_SOURCE_DIR}/scenes
+  COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -O1 -D_GLIBCXX_ASSERTIONS ${student_pic} ${student_isystem} -I${CMAKE_SOURCE_DIR} -I${CMAKE_SOURCE_DIR}/scenes
           -x c++-header ${pch_dir}/student_pch.hpp -o ${pch_dir}/student_pch.hpp.gch
   DEPENDS student_pch.hpp ${CMAKE_SOURCE_DIR}/framework/error.hpp ${CMAKE_SOURCE_DIR}/framework/image.hpp
           ${CMAKE_SOURCE_DIR}/framework/mesh.hpp
@@ -148,7 +170,13 @@ foreach(folder ${labs})
   list(TRANSFORM uses PREPEND "\"" OUTPUT_VARIABLE qu)
   list(TRANSFORM qu APPEND "\"")
   list(JOIN qu ", " uses_json)
-  list(APPEND lab_entries "    {\"folder\": \"${folder}\", \"id\": \"${nn}\", \"files\": [${files_json}], \"uses\": [${uses_json}], \"scene_dir\": \"${dir}\", \"probe\": \"$<TARGET_FILE:lab${nn}_probe>\", \"probe_lib\": \"$<TARGET_FILE:lab${nn}_probe_lib>\"}")
+  # On Windows the import library of the lab's DLL (the stubs'): a lab that uses this one links
+  # it, and so loads whichever liblabNN_code.dll lies beside it (the submission's).
+  set(import "")
+  if(WIN32)
+    set(import ", \"code_import\": \"$<TARGET_LINKER_FILE:lab${nn}_student_shared>\"")
+  endif()
+  list(APPEND lab_entries "    {\"folder\": \"${folder}\", \"id\": \"${nn}\", \"files\": [${files_json}], \"uses\": [${uses_json}], \"scene_dir\": \"${dir}\", \"probe\": \"$<TARGET_FILE:lab${nn}_probe>\", \"probe_lib\": \"$<TARGET_FILE:lab${nn}_probe_lib>\"${import}}")
 endforeach()
 list(JOIN lab_entries ",\n" labs_json)
 # What libbumplab_core.a needs, linked into every student library the grader compiles (so the
@@ -157,6 +185,9 @@ set(core_link "")
 foreach(lib ${STB_LIBRARIES})
   list(APPEND core_link "\"-l${lib}\"")
 endforeach()
+if(TARGET bumplab_stb)  # stb compiled from its headers (BUMPLAB_HEADER_LIBRARIES)
+  list(APPEND core_link "\"$<TARGET_LINKER_FILE:bumplab_stb>\"")
+endif()
 list(APPEND core_link "\"$<TARGET_LINKER_FILE:ZLIB::ZLIB>\"")
 list(JOIN core_link ", " core_link_json)
 # The linker of those libraries: gold where it links (cmake/Gold.cmake), three times faster
@@ -166,15 +197,23 @@ set(student_link_flags "")
 if(BUMPLAB_GOLD_LINKS)
   set(student_link_flags "\"-fuse-ld=gold\"")
 endif()
+# MinGW-w64: the C++ runtime linked into the DLL (cmake/AddLab.cmake, bumplab_static_runtime).
+if(MINGW)
+  set(student_link_flags "\"-static\", \"-Wl,--exclude-libs,ALL\"")
+endif()
+# The compiler of those libraries: the build's own, unless BUMPLAB_GRADER_CXX names another
+# (tools/windows-check: the program that runs Debian's MinGW g++ from under Wine).
+set(BUMPLAB_GRADER_CXX "${CMAKE_CXX_COMPILER}" CACHE FILEPATH "the compiler of the grader's compiles of a lab's code")
 file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/grader/config.json CONTENT "{
   \"source_dir\": \"${CMAKE_SOURCE_DIR}\",
   \"build_dir\": \"${CMAKE_BINARY_DIR}\",
-  \"cxx\": \"${CMAKE_CXX_COMPILER}\",
+  \"cxx\": \"${BUMPLAB_GRADER_CXX}\",
   \"core_lib\": \"$<TARGET_FILE:bumplab_core>\",
   \"core_link\": [${core_link_json}],
   \"link_flags\": [${student_link_flags}],
   \"pch\": \"${pch_dir}/student_pch.hpp\",
   \"include_dirs\": [\"${CMAKE_SOURCE_DIR}\", \"${CMAKE_SOURCE_DIR}/scenes\"],
+  \"system_include_flags\": [${student_isystem_json}],
   \"solution_lib_dir\": \"${CMAKE_BINARY_DIR}/grader/lib/solution\",
   \"student_lib_dir\": \"${CMAKE_BINARY_DIR}/grader/lib/student\",
   \"rubric_dir\": \"${CMAKE_SOURCE_DIR}/grader/rubrics\",
@@ -183,6 +222,21 @@ ${labs_json}
   ]
 }
 ")
+
+# The self-check as a build target, for a system without ./bumplab (Windows: KIT.md, the
+# handouts' "On your system"): `cmake --build BUILD --target self-check` builds what it needs,
+# then runs `bumplab_grader --config BUILD/grader/config.json check` (its report in
+# out/check/report.html); the grader's own command line takes a lab (`... check 02`).
+set(self_check_targets bumplab_grader grader_pch)
+foreach(folder ${labs})
+  string(SUBSTRING ${folder} 0 2 nn)
+  list(APPEND self_check_targets lab${nn}_probe)
+endforeach()
+add_custom_target(self-check
+  COMMAND bumplab_grader --config ${CMAKE_BINARY_DIR}/grader/config.json check
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} USES_TERMINAL
+  COMMENT "The self-check: the grader's public tests on labs/ (report: out/check/report.html)")
+add_dependencies(self-check ${self_check_targets})
 
 if(NOT have_grader_tests)
   return()

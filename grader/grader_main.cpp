@@ -96,12 +96,27 @@ fs::path make_scratch(isolation::Sandbox& sandbox, const Config& cfg, const Comm
     std::vector<std::string> said;
     const fs::path temp = sandbox.scratch_place(fs::temp_directory_path(), trees, said);
     say(said);
+#ifdef _WIN32
+    // (no mkdtemp: a name of the process's id and a count, made if it was not there)
+    fs::path made;
+    std::error_code ec;
+    for (int k = 0; k < 1000 && made.empty(); ++k) {
+        const fs::path p = temp / ("bumplab-grade-" + std::to_string(bumplab::process_id()) + "-" + std::to_string(k));
+        if (fs::create_directory(p, ec)) made = p;
+    }
+    if (made.empty())
+        throw bumplab::Error("no scratch folder in the temporary folder: " + ec.message(),
+                             "make room in " + bumplab::utf8_from_path(fs::temp_directory_path()) + " (or set TEMP)");
+    sandbox.scratch_made(made);
+    return made;
+#else
     std::string tmpl = (temp / "bumplab-grade-XXXXXX").string();
     if (!mkdtemp(tmpl.data()))
         throw bumplab::Error(std::string("no scratch folder in the temporary folder: ") + std::strerror(errno),
                              "make room in " + fs::temp_directory_path().string() + " (or set TMPDIR)");
     sandbox.scratch_made(tmpl);
     return tmpl;
+#endif
 }
 
 // An archive, unpacked safely (grader/unpack.py) in a sandbox of its own, which sees the

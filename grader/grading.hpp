@@ -76,9 +76,26 @@ using isolation::View;
 void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& body);
 
 struct LabInfo {
-    std::string folder, id, scene_dir, probe, probe_lib;  // probe_lib: liblabNN_probe.so
+    std::string folder, id, scene_dir, probe, probe_lib;  // probe_lib: liblabNN_probe.so (.dll)
     std::vector<std::string> files, uses;
+    std::string code_import;  // Windows: the stubs' liblabNN_code.dll.a, which a lab using this one links
 };
+
+// A lab's compiled code as its probe's loader looks for it (cmake/AddLab.cmake builds the
+// stubs' and the reference's, the grader a submission's), and the programs' file names:
+// liblabNN_code.so on Linux; liblabNN_code.dll and NAME.exe on Windows.
+#ifdef _WIN32
+inline std::string code_library(const std::string& id) { return "liblab" + id + "_code.dll"; }
+inline const std::string kProgramSuffix = ".exe";
+#else
+inline std::string code_library(const std::string& id) { return "liblab" + id + "_code.so"; }
+inline const std::string kProgramSuffix = "";
+#endif
+
+// `dir` closed to other users (`mode` 0700, or 0711: passable, not listable): chmod on POSIX,
+// false where it failed; on Windows nothing (folders have ACLs; there the grader's children
+// are the direct sandbox's, which run as the grader's user anyway), true.
+bool private_folder(const fs::path& dir, int mode);
 
 struct Config {
     std::string source_dir, build_dir, cxx, core_lib, solution_lib_dir, student_lib_dir, rubric_dir;
@@ -86,6 +103,7 @@ struct Config {
     std::vector<std::string> link_flags;  // the linker to use (-fuse-ld=gold where it works)
     std::string pch;  // grader/student_pch.hpp as built, with its .gch beside it (empty: none)
     std::vector<std::string> include_dirs;
+    std::vector<std::string> system_include_flags;  // -isystem GLM's folder, where the compiler does not look itself
     std::vector<LabInfo> labs;
 };
 

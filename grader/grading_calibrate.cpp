@@ -8,7 +8,7 @@ namespace grader {
 
 int calibrate(Work& w) {
     const Config& cfg = w.cfg;
-    const fs::path work = fs::temp_directory_path() / ("bumplab-calibrate-" + std::to_string(::getpid()));
+    const fs::path work = fs::temp_directory_path() / ("bumplab-calibrate-" + std::to_string(bumplab::process_id()));
     const std::vector<std::pair<std::string, std::vector<std::string>>> variants = {
         {"LP_NUM_THREADS=2", {"LP_NUM_THREADS=2"}},
         {"LP_NUM_THREADS=8", {"LP_NUM_THREADS=8"}},

@@ -30,12 +30,14 @@ Config load_config(const std::string& path) {
     if (!c.pch.empty() && !fs::exists(c.pch + ".gch")) c.pch.clear();
     c.student_lib_dir = j.at("student_lib_dir"), c.rubric_dir = j.at("rubric_dir");
     c.include_dirs = j.at("include_dirs").get<std::vector<std::string>>();
+    c.system_include_flags = j.value("system_include_flags", std::vector<std::string>{});
     for (const auto& l : j.at("labs")) {
         LabInfo lab;
         lab.folder = l.at("folder"), lab.id = l.at("id"), lab.scene_dir = l.at("scene_dir"), lab.probe = l.at("probe");
         lab.probe_lib = l.at("probe_lib");
         lab.files = l.at("files").get<std::vector<std::string>>();
         lab.uses = l.value("uses", std::vector<std::string>{});
+        lab.code_import = l.value("code_import", "");
         c.labs.push_back(lab);
     }
     return c;
@@ -50,6 +52,27 @@ std::string read_file(const fs::path& p) {
 
 void write_text(const fs::path& p, const std::string& text) { bumplab::write_file_atomic(p.string(), text.data(), text.size()); }
 
+bool private_folder(const fs::path& dir, int mode) {
+#ifdef _WIN32
+    (void)dir, (void)mode;
+    return true;
+#else
+    return ::chmod(dir.c_str(), mode_t(mode)) == 0;
+#endif
+}
+
+#ifdef _WIN32
+// Windows has no inodes to run out of: the free bytes alone (GetDiskFreeSpaceEx, through
+// std::filesystem::space).
+std::string disk_full(const fs::path& dir) {
+    std::error_code ec;
+    const fs::space_info sp = fs::space(dir, ec);
+    if (ec) return "";
+    const unsigned long long free_bytes = sp.available;
+    if (free_bytes < (1ull << 20)) return "the disk holding " + bumplab::utf8_from_path(dir) + " is full (" + std::to_string(free_bytes) + " bytes free)";
+    return "";
+}
+#else
 std::string disk_full(const fs::path& dir) {
     struct statvfs st {};
     if (::statvfs(dir.c_str(), &st) != 0) return "";
@@ -58,6 +81,7 @@ std::string disk_full(const fs::path& dir) {
     if (st.f_files > 0 && st.f_favail == 0) return "the disk holding " + dir.string() + " has no free inodes";
     return "";
 }
+#endif
 
 std::uint64_t fnv(const std::string& s, std::uint64_t h) {
     for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;

@@ -90,7 +90,7 @@ std::string lab_key(Work& w, const LabInfo& lab, const std::vector<RubricTest>& 
     // compiled, else the stub's), which is all of that compile its runs see.
     k.add("compile", compile_error.empty() ? std::string("ok") : "error " + compile_error);
     for (const LabInfo* l : with_uses(cfg, lab)) {
-        const std::string name = "liblab" + l->id + "_code.so";
+        const std::string name = code_library(l->id);
         for (const fs::path& dir : {w.root / "lib", fs::path(cfg.student_lib_dir)})
             if (fs::is_regular_file(dir / name)) {
                 k.add("library " + name, std::string(dir == w.root / "lib" ? "submission " : "stub ") + file_digest(w, dir / name));

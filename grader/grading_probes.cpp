@@ -57,13 +57,13 @@ ProbeStage stage_probe(Work& w, const std::vector<ProbeJob>& jobs, std::size_t g
     st.view = w.view("probe-" + lab.id);
     grader::View& v = *st.view;
     st.probe = v.file("probe", lab.probe);
-    v.file("lib/liblab" + lab.id + "_probe.so", lab.probe_lib);
+    v.file("lib/" + fs::path(lab.probe_lib).filename().string(), lab.probe_lib);
     std::vector<const LabInfo*> loaded = {&lab};
     for (const auto& u : lab.uses)
         for (const auto& other : cfg.labs)
             if (other.id == u) loaded.push_back(&other);
     for (const LabInfo* l : loaded) {
-        const std::string name = "liblab" + l->id + "_code.so";
+        const std::string name = code_library(l->id);
         for (const auto& d : first.lib_dirs)
             if (fs::is_regular_file(fs::path(d) / name)) {
                 v.file("lib/" + name, fs::path(d) / name);
@@ -88,7 +88,7 @@ ProbeStage stage_probe(Work& w, const std::vector<ProbeJob>& jobs, std::size_t g
         for (fs::path up = job.dir.parent_path(); !w.root.empty() && up != w.root &&
                                                   up.string().rfind(w.root.string() + "/", 0) == 0;
              up = up.parent_path())
-            chmod(up.c_str(), 0711);
+            private_folder(up, 0711);
         fs::create_directories(job.dir / "out");
         json inputs = json::object();
         for (const auto& [name, file] : job.inputs) {
@@ -119,7 +119,13 @@ ProbeStage stage_probe(Work& w, const std::vector<ProbeJob>& jobs, std::size_t g
         st.dirs.push_back(run);
         st.untrusted = st.untrusted || job.untrusted;
     }
+    // Where the probe's loader finds the libraries (probe_launcher.cpp): LD_LIBRARY_PATH on
+    // Linux, BUMPLAB_PROBE_LIBRARIES on Windows.
+#ifdef _WIN32
+    st.env = {"BUMPLAB_PROBE_LIBRARIES=" + v.at("lib"), "BUMPLAB_SCENES=" + v.at("scenes")};
+#else
     st.env = {"LD_LIBRARY_PATH=" + v.at("lib"), "BUMPLAB_SCENES=" + v.at("scenes")};
+#endif
     for (const char* e : probe_settings()) st.env.push_back(e);
     st.env.insert(st.env.end(), first.extra_env.begin(), first.extra_env.end());  // later entries win
     return st;
@@ -168,11 +174,13 @@ ProbeRun finish_probe(Work& w, const ProbeJob& job, const grader::RunResult& r, 
     // Killed by SIGSYS without the line: the filter's signal arrived while signals were
     // blocked (posix_spawn, behind system() and popen(), blocks them all), so the kernel
     // ended the process. Nothing else sends SIGSYS.
+#ifdef SIGSYS  // (Linux's filter; Windows has no such signal)
     if (r.verdict == grader::Verdict::crashed && r.signal == SIGSYS) {
         pr.verdict = "your code made a system call that is not allowed while grading (SIGSYS): starting a process "
                      "or a program (system(), popen(), fork()), a network socket, ptrace, namespaces";
         return pr;
     }
+#endif
     if (r.verdict != grader::Verdict::ok) {
         pr.verdict = grader::describe(r, lim);
         // libstdc++'s checks (the students' code is compiled with _GLIBCXX_ASSERTIONS): an
@@ -207,6 +215,18 @@ ProbeRun finish_probe(Work& w, const ProbeJob& job, const grader::RunResult& r, 
     return pr;
 }
 
+// One case in a probe of its own, in a view of its own (removed after).
+static grader::RunResult run_alone(Work& w, const ProbeJob& job) {
+    const ProbeStage st = stage_probe(w, {job});
+    isolation::Child child{{st.probe, "--case", "case.json", "--out", "out"}, st.view.get(), st.dirs[0], st.env,
+                           probe_limits(w, job), st.untrusted};
+    const grader::RunResult r = w.sandbox.run(child);
+    remove_view(w, st);
+    std::lock_guard<std::mutex> lock(w.timings.mutex);
+    w.timings.cases_alone += 1;
+    return r;
+}
+
 ProbeRun run_probe(Work& w, const ProbeJob& job, const Prefetched* done) {
     const grader::Limits lim = probe_limits(w, job);
     if (done) {
@@ -219,15 +239,7 @@ ProbeRun run_probe(Work& w, const ProbeJob& job, const Prefetched* done) {
         pr.verdict = "not stored";
         return pr;
     }
-    const ProbeStage st = stage_probe(w, {job});
-    isolation::Child child{{st.probe, "--case", "case.json", "--out", "out"}, st.view.get(), st.dirs[0], st.env, lim, st.untrusted};
-    const grader::RunResult r = w.sandbox.run(child);
-    remove_view(w, st);
-    {
-        std::lock_guard<std::mutex> lock(w.timings.mutex);
-        w.timings.cases_alone += 1;
-    }
-    return finish_probe(w, job, r, lim);
+    return finish_probe(w, job, run_alone(w, job), lim);
 }
 
 ProbeRun run_probe(Work& w, const LabInfo& lab, const json& case_spec, const std::string& lab_dir,
@@ -289,7 +301,7 @@ private:
         for (std::size_t k = 0; k < gate_; ++k) {
             std::error_code ec;
             fs::remove_all(gate_copy(jobs_[k]), ec);
-            if (!fs::create_directory(gate_copy(jobs_[k]), ec) || chmod(gate_copy(jobs_[k]).c_str(), 0700) != 0) {
+            if (!fs::create_directory(gate_copy(jobs_[k]), ec) || !private_folder(gate_copy(jobs_[k]), 0700)) {
                 failed_ = true;
                 return;
             }
@@ -342,6 +354,18 @@ void run_batch(Work& w, const std::vector<ProbeJob>& jobs, Prefetched& done,
         w.needs_run = true;
         return;
     }
+#ifdef _WIN32
+    // No fork() on Windows: each case of the batch is a probe of its own, one after another, each
+    // with a view of its own (run_alone), judged as a batch's case is. The cases given the
+    // reference's data come last, as behind a batch's gate, and share nothing with the others.
+    for (const ProbeJob& job : jobs) {
+        const grader::RunResult r = run_alone(w, job);
+        std::lock_guard<std::mutex> lock(mutex);
+        done[job.dir.string()] = r;
+    }
+    (void)gate;
+    return;
+#endif
     if (gate == 0 || gate >= jobs.size()) gate = SIZE_MAX;  // all on one side: nothing to wait for
     grader::Limits batch_lim;
     batch_lim.wall_seconds = 5, batch_lim.cpu_seconds = 1, batch_lim.idle_seconds = 0;
@@ -388,10 +412,10 @@ std::string renderer_identity(Work& w) {
     // Asked beside the compiles; the labs' threads read it later.
     std::lock_guard<std::mutex> lock(w.identity_mutex);
     if (!w.renderer.empty()) return w.renderer;
-    const fs::path tmp = fs::temp_directory_path() / ("bumplab-grader-info-" + std::to_string(::getpid()));
+    const fs::path tmp = fs::temp_directory_path() / ("bumplab-grader-info-" + std::to_string(bumplab::process_id()));
     fs::create_directories(tmp);
     // The reference's own executable, no student code: no view, the grader's own uid.
-    isolation::Child child{{w.cfg.build_dir + "/bin/lab01", "--info"}, nullptr, tmp.string()};
+    isolation::Child child{{w.cfg.build_dir + "/bin/lab01" + kProgramSuffix, "--info"}, nullptr, bumplab::utf8_from_path(tmp)};
     child.untrusted = false;
     const grader::RunResult r = w.sandbox.run(child);
     fs::remove_all(tmp);
@@ -412,7 +436,7 @@ std::string build_identity(Work& w, const LabInfo& lab) {
     for (const auto& used : lab.uses)
         for (const auto& other : cfg.labs)
             if (other.id == used) ids.push_back(other.id), scene_dirs.insert(other.scene_dir);
-    for (const auto& id : ids) h = fnv(read_file(fs::path(cfg.solution_lib_dir) / ("liblab" + id + "_code.so")), h);
+    for (const auto& id : ids) h = fnv(read_file(fs::path(cfg.solution_lib_dir) / code_library(id)), h);
     for (const auto& dir : scene_dirs) {
         std::error_code ec;
         std::vector<fs::path> files;

@@ -4,6 +4,23 @@
 
 namespace grader {
 
+namespace {
+
+// Whether the process `pid` still runs (or may: one that cannot be asked counts as running).
+bool process_runs(long pid) {
+#ifdef _WIN32
+    const HANDLE h = OpenProcess(SYNCHRONIZE, FALSE, DWORD(pid));
+    if (!h) return GetLastError() != ERROR_INVALID_PARAMETER;  // no such process: ended
+    const bool runs = WaitForSingleObject(h, 0) == WAIT_TIMEOUT;
+    CloseHandle(h);
+    return runs;
+#else
+    return ::kill(pid_t(pid), 0) == 0 || errno != ESRCH;
+#endif
+}
+
+}  // namespace
+
 void sweep_unfinished(const fs::path& cache) {
     std::error_code ec;
     for (auto lab = fs::directory_iterator(cache, ec); !ec && lab != fs::directory_iterator(); lab.increment(ec)) {
@@ -14,7 +31,7 @@ void sweep_unfinished(const fs::path& cache) {
             if (at == std::string::npos) continue;
             const std::string pid = name.substr(at + 5);
             if (pid.empty() || pid.size() > 9 || !std::all_of(pid.begin(), pid.end(), ::isdigit)) continue;
-            if (::kill(pid_t(std::stol(pid)), 0) == 0 || errno != ESRCH) continue;  // its grader still runs
+            if (process_runs(std::stol(pid))) continue;  // its grader still runs
             std::error_code ec3;
             fs::remove_all(e->path(), ec3);
         }
@@ -56,7 +73,7 @@ int make_reference(Work& w, const fs::path& out_dir) {
         throw bumplab::Error(out_dir.string() + " is not reference data (it has files but no index.json), so it is not replaced",
                              "give ./bumplab reference a new or empty folder, or grader/reference");
     // Written beside the target and renamed over it, so a failed run leaves the old data whole.
-    const fs::path tmp = out_dir.string() + ".tmp." + std::to_string(::getpid());
+    const fs::path tmp = out_dir.string() + ".tmp." + std::to_string(bumplab::process_id());
     fs::remove_all(tmp);
     fs::create_directories(tmp);
     int tests = 0, folders = 0;

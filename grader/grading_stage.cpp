@@ -55,6 +55,17 @@ std::vector<std::string> compile_headers(const Config& cfg, const LabInfo& lab) 
 
 namespace {
 
+// Whether the grader may read `p` (a folder: and list it): access() on POSIX. On Windows an
+// unreadable file or folder shows when it is read, and the readers' errors name it.
+bool readable(const fs::path& p, bool folder) {
+#ifdef _WIN32
+    (void)p, (void)folder;
+    return true;
+#else
+    return ::access(p.c_str(), folder ? R_OK | X_OK : R_OK) == 0;
+#endif
+}
+
 // What the submission holds that no lab's manifest names (not merely outside the labs graded
 // now), by its path in the submission: everything else under labs/. Beside a labs/ folder (a
 // student's whole copy of the project, often) only what looks misplaced is listed: a file at
@@ -65,7 +76,7 @@ std::vector<std::string> ignored_files(const Config& cfg, const fs::path& root, 
     for (const auto& lab : cfg.labs)
         for (const auto& f : lab.files) wanted.insert(lab.folder + "/" + f);
     std::error_code ec;
-    if (::access(root.c_str(), R_OK | X_OK) != 0) unreadable(root, std::strerror(errno));
+    if (!readable(root, true)) unreadable(root, std::strerror(errno));
     const bool nested = root != submission;
     const std::string prefix = nested ? "labs/" : "";
     try {
@@ -99,7 +110,7 @@ void stage_files(const Config& cfg, const std::vector<LabInfo>& labs, const fs::
     // their views (hard links), and no student uid of the fallback reads these folders.
     for (const char* d : {"lib", "labs"}) {
         fs::create_directories(work / d);
-        chmod((work / d).c_str(), 0700);
+        private_folder(work / d, 0700);
     }
     for (const auto& lab : labs) {
         const fs::path dst = work / "labs" / lab.folder;
@@ -113,7 +124,7 @@ void stage_files(const Config& cfg, const std::vector<LabInfo>& labs, const fs::
             std::optional<std::string> bytes;
             const untrusted::Kind kind = untrusted::kind_of(root, rel);
             if (kind == untrusted::Kind::regular) {
-                if (::access(src.c_str(), R_OK) != 0) unreadable(src, std::strerror(errno));
+                if (!readable(src, false)) unreadable(src, std::strerror(errno));
                 try {
                     bytes = untrusted::read(root, rel, 1u << 20);
                 } catch (const untrusted::Refused& e) {
@@ -135,11 +146,63 @@ void stage_files(const Config& cfg, const std::vector<LabInfo>& labs, const fs::
     }
 }
 
-// The compile's flags before the files (part of its key in the stored runs).
+// The compile's flags before the files (part of its key in the stored runs). A Windows DLL is
+// not position-independent code (the precompiled header is built with the same flags:
+// grader/CMakeLists.txt).
+#ifdef _WIN32
+const std::vector<std::string> kCompileFlags = {"-std=c++17", "-O1", "-D_GLIBCXX_ASSERTIONS", "-shared",
+                                                "-fdiagnostics-color=never"};
+#else
 const std::vector<std::string> kCompileFlags = {"-std=c++17", "-O1", "-D_GLIBCXX_ASSERTIONS", "-fPIC", "-shared",
                                                 "-fdiagnostics-color=never"};
+#endif
 
-// Compiles lab `lab`'s staged files into WORK/lib/liblabNN_code.so in a sandbox of its own:
+// A path of the compile's view as its command line gives it: on Windows relative to the view's
+// root (where the compile starts) with forward slashes, which any MinGW g++ reads, MSYS2's and
+// a Linux one that Wine starts (tools/windows-check) alike; elsewhere as it is.
+std::string compile_arg(const View& view, const std::string& path) {
+#ifdef _WIN32
+    std::error_code ec;
+    const fs::path rel = fs::relative(bumplab::path_from_utf8(path), view.folder(), ec);
+    if (ec || rel.empty()) return path;
+    std::string out = bumplab::utf8_from_path(rel);
+    std::replace(out.begin(), out.end(), '\\', '/');
+    return out;
+#else
+    (void)view;
+    return path;
+#endif
+}
+
+// What a lab's library is linked with after its own code: on Linux nothing of the default
+// libraries (below); on Windows, where a DLL names every function it calls, the import
+// libraries of the labs it uses (the stubs': the probe then loads the submission's DLL of
+// that name beside it), and the default libraries with the C++ runtime linked in (-static,
+// in link_flags).
+void link_libraries(View& view, const Config& cfg, const LabInfo& lab, std::vector<std::string>& cmd) {
+#ifdef _WIN32
+    for (const auto& u : lab.uses)
+        for (const auto& other : cfg.labs)
+            if (other.id == u && !other.code_import.empty())
+                cmd.push_back(compile_arg(view, view.file("lib/" + fs::path(other.code_import).filename().string(), other.code_import)));
+    cmd.push_back(compile_arg(view, view.file("lib/libbumplab_core.a", cfg.core_lib)));
+    for (const auto& l : cfg.core_link) cmd.push_back(l.rfind("-", 0) == 0 ? l : compile_arg(view, view.file("lib/" + fs::path(l).filename().string(), l)));
+#else
+    (void)lab;
+    cmd.push_back(view.file("lib/libbumplab_core.a", cfg.core_lib));
+    for (const auto& l : cfg.core_link) cmd.push_back(l);
+    // Not the default libraries (-lstdc++ -lm -lc -lgcc_s): the library is only ever loaded
+    // by its lab's probe, which has them loaded, and its calls into them are bound there, as
+    // a call into the framework's core would be; reading their symbol tables was most of the
+    // link (80 ms a lab against 30). libgcc's static helpers (128-bit division, popcount)
+    // stay linked in, as the driver would have put them, and so does the part of glibc
+    // that every program links statically (libc_nonshared.a: atexit, at_quick_exit), or
+    // a library calling std::atexit would not load.
+    cmd.insert(cmd.end(), {"-nodefaultlibs", "-lgcc", "-lc_nonshared"});
+#endif
+}
+
+// Compiles lab `lab`'s staged files into WORK/lib/liblabNN_code.so (.dll) in a sandbox of its own:
 // "" when it compiled, else the compiler's words (or how it ended); `verdict` says how.
 std::string compile_lab(Work& w, const LabInfo& lab, const fs::path& work, const grader::Limits& compile_limits,
                         grader::Verdict& verdict) {
@@ -153,13 +216,18 @@ std::string compile_lab(Work& w, const LabInfo& lab, const fs::path& work, const
     View& view = *owned;
     const fs::path src(cfg.source_dir);
     auto in_src = [&](const fs::path& p) {
-        return view.at("src/" + fs::relative(p, src).generic_string());
+        return compile_arg(view, view.at("src/" + fs::relative(p, src).generic_string()));
     };
     for (const auto& h : compile_headers(cfg, lab)) view.file("src/" + h, src / h);
-    // A compiler outside /usr (a course's wrapper) is given to the compile as one file.
+    // A compiler outside /usr (a course's wrapper) is given to the compile as one file. (On
+    // Windows the compiler where it is installed: a view holds no MinGW.)
+#ifdef _WIN32
+    const std::string cxx = cfg.cxx;
+#else
     const std::string cxx = cfg.cxx.rfind("/usr/", 0) == 0
                                 ? cfg.cxx
                                 : view.file("bin/" + fs::path(cfg.cxx).filename().string(), cfg.cxx);
+#endif
     // _GLIBCXX_ASSERTIONS: an index past a vector's end (a loop one too long writing past
     // an image's pixels) stops the code, named, instead of writing over something no test
     // reads. The precompiled header is built with it too (grader/CMakeLists.txt).
@@ -170,10 +238,11 @@ std::string compile_lab(Work& w, const LabInfo& lab, const fs::path& work, const
     // GCC cannot use them, and the compile goes on without.
     if (!cfg.pch.empty()) {
         view.file("pch/student_pch.hpp.gch", cfg.pch + ".gch");
-        cmd.insert(cmd.end(), {"-Winvalid-pch", "-include", view.file("pch/student_pch.hpp", cfg.pch)});
+        cmd.insert(cmd.end(), {"-Winvalid-pch", "-include", compile_arg(view, view.file("pch/student_pch.hpp", cfg.pch))});
     }
     cmd.push_back("-I" + in_src(lab.scene_dir));
     for (const auto& inc : cfg.include_dirs) cmd.push_back("-I" + in_src(inc));
+    cmd.insert(cmd.end(), cfg.system_include_flags.begin(), cfg.system_include_flags.end());
     for (const auto& u : lab.uses)
         for (const auto& other : cfg.labs)
             if (other.id == u) cmd.push_back("-I" + in_src(other.scene_dir));
@@ -185,21 +254,12 @@ std::string compile_lab(Work& w, const LabInfo& lab, const fs::path& work, const
             view.file(place, work / place);
             cmd.push_back(place);
         }
-    cmd.push_back(view.file("lib/libbumplab_core.a", cfg.core_lib));
-    for (const auto& l : cfg.core_link) cmd.push_back(l);
-    // Not the default libraries (-lstdc++ -lm -lc -lgcc_s): the library is only ever loaded
-    // by its lab's probe, which has them loaded, and its calls into them are bound there, as
-    // a call into the framework's core would be; reading their symbol tables was most of the
-    // link (80 ms a lab against 30). libgcc's static helpers (128-bit division, popcount)
-    // stay linked in, as the driver would have put them, and so does the part of glibc
-    // that every program links statically (libc_nonshared.a: atexit, at_quick_exit), or
-    // a library calling std::atexit would not load.
-    cmd.insert(cmd.end(), {"-nodefaultlibs", "-lgcc", "-lc_nonshared"});
+    link_libraries(view, cfg, lab, cmd);
     // The library is built in a folder of this lab's own (the only one the compile may
     // write) and moved into lib/ afterwards.
-    const fs::path build_dir = work / ("build-" + lab.id), library = "liblab" + lab.id + "_code.so";
+    const fs::path build_dir = work / ("build-" + lab.id), library = code_library(lab.id);
     cmd.push_back("-o");
-    cmd.push_back(view.writable("build", build_dir) + "/" + library.string());
+    cmd.push_back(compile_arg(view, view.writable("build", build_dir) + "/" + library.string()));
     const grader::RunResult r = w.sandbox.run({cmd, &view, view.at(""), {}, compile_limits});
     verdict = r.verdict;
     std::error_code ec;
@@ -229,15 +289,23 @@ std::string compile_identity(Work& w, const LabInfo& lab) {
     auto made = [](const fs::path& p) {
         std::error_code ec;
         const fs::path real = fs::canonical(p, ec);
+#ifdef _WIN32  // (no st_mtim: the file's size and time as std::filesystem gives them)
+        const auto size = fs::file_size(real, ec);
+        if (ec) return std::string("none");
+        return bumplab::utf8_from_path(real) + " " + std::to_string(size) + " " +
+               std::to_string(fs::last_write_time(real, ec).time_since_epoch().count());
+#else
         struct stat st {};
         if (ec || ::stat(real.c_str(), &st) != 0) return std::string("none");
         return real.string() + " " + std::to_string(st.st_size) + " " + std::to_string(st.st_mtim.tv_sec) + "." +
                std::to_string(st.st_mtim.tv_nsec);
+#endif
     };
     KeyBuilder k("bumplab-compile-build-1");
     k.add("grader", grader_identity(w)).add("sandbox", w.sandbox.kind()).add("compiler", cfg.cxx + " " + made(cfg.cxx));
     for (const auto& f : kCompileFlags) k.add("flag", f);
     for (const auto& f : cfg.link_flags) k.add("link flag", f);
+    for (const auto& f : cfg.system_include_flags) k.add("system include", f);
     for (const auto& f : cfg.core_link) k.add("core link", f);
     k.add("core", made(cfg.core_lib));
     if (!cfg.pch.empty()) k.add("pch", read_file(cfg.pch)).add("pch built", made(cfg.pch + ".gch"));
@@ -266,7 +334,7 @@ std::string compile_key(Work& w, const LabInfo& lab, const fs::path& work) {
 // past a limit is not (the machine's load), nor one that could not start.
 std::string compile_or_reuse(Work& w, const LabInfo& lab, const fs::path& work, const grader::Limits& limits) {
     const std::string key = compile_key(w, lab, work);
-    const std::string library = "liblab" + lab.id + "_code.so";
+    const std::string library = code_library(lab.id);
     const fs::path got = work / ("stored-compile-" + lab.id);
     std::error_code ec;
     if (!key.empty() && w.store->fetch("compiles", key, got)) {

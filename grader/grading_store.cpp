@@ -8,10 +8,13 @@
 #include <cstring>
 #include <fcntl.h>
 #include <sys/stat.h>
+#ifndef _WIN32
 #include <unistd.h>
+#endif
 #include <vector>
 
 #include "framework/image.hpp"
+#include "framework/platform.hpp"
 #include "grader/untrusted.hpp"
 
 namespace grader {
@@ -63,6 +66,20 @@ bool is_kind(std::string_view kind) {
 
 // Whether `p` is a folder of this process's user that no one else may write, itself and not
 // through a link.
+// (On Windows, whose folders have owners and ACLs instead of modes: a folder, not a link; the
+// store is the grader's own there, on the student's own machine.)
+#ifdef _WIN32
+bool own_folder(const fs::path& p) {
+    std::error_code ec;
+    return fs::is_directory(fs::symlink_status(p, ec));
+}
+
+bool make_private(const fs::path& p) {
+    std::error_code ec;
+    fs::create_directory(p, ec);
+    return own_folder(p);
+}
+#else
 bool own_folder(const fs::path& p) {
     struct stat st {};
     return ::lstat(p.c_str(), &st) == 0 && S_ISDIR(st.st_mode) && st.st_uid == ::geteuid() &&
@@ -74,6 +91,7 @@ bool make_private(const fs::path& p) {
     if (::mkdir(p.c_str(), 0700) != 0 && errno != EEXIST) return false;
     return own_folder(p);
 }
+#endif
 
 constexpr std::size_t kMaxFiles = 4096;
 constexpr std::uint64_t kMaxBytes = 256ull << 20;
@@ -145,7 +163,13 @@ bool RunStore::fetch(std::string_view kind, const std::string& key, const fs::pa
         fs::remove_all(dst, ec);
         return false;
     }
-    ::utimensat(AT_FDCWD, (e / "entry.json").c_str(), nullptr, AT_SYMLINK_NOFOLLOW);  // used now
+    // Used now (the least used are pruned first).
+#ifdef _WIN32
+    std::error_code ec;
+    if (!fs::is_symlink(e / "entry.json", ec)) fs::last_write_time(e / "entry.json", fs::file_time_type::clock::now(), ec);
+#else
+    ::utimensat(AT_FDCWD, (e / "entry.json").c_str(), nullptr, AT_SYMLINK_NOFOLLOW);
+#endif
     return true;
 }
 
@@ -155,7 +179,7 @@ bool RunStore::put(std::string_view kind, const std::string& key, const fs::path
     std::error_code ec;
     if (!make_private(dir_ / std::string(kind)) || !make_private(e.parent_path()) || fs::exists(e, ec)) return false;
     // Made beside its place, under a name no other grader uses, and renamed into it.
-    const fs::path tmp = e.string() + ".tmp." + std::to_string(::getpid()) + "." +
+    const fs::path tmp = e.string() + ".tmp." + std::to_string(bumplab::process_id()) + "." +
                          std::to_string(std::chrono::steady_clock::now().time_since_epoch().count());
     bool ok = make_private(tmp);
     std::vector<std::string> skipped;

@@ -76,7 +76,7 @@ std::string run_key(Work& w, const ProbeJob& job) {
         for (const auto& other : w.cfg.labs)
             if (other.id == u) loaded.push_back(&other);
     for (const LabInfo* l : loaded) {
-        const std::string name = "liblab" + l->id + "_code.so";
+        const std::string name = code_library(l->id);
         std::string digest = "none";
         for (const auto& d : job.lib_dirs)
             if (fs::is_regular_file(fs::path(d) / name)) {

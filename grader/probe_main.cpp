@@ -20,12 +20,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <sched.h>
 #include <initializer_list>
+#ifndef _WIN32
+#include <sched.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#endif
 
 #include "framework/error.hpp"
 #include "framework/image.hpp"
@@ -36,6 +38,11 @@
 
 namespace {
 
+#ifdef _WIN32
+// On Windows the grader's runner watches the probe's memory (a Job Object and a look at its
+// commit charge: grader/isolation/windows_process.cpp) and names "out of memory" itself.
+void catch_memory_faults() {}
+#else
 // A memory hog that ignores malloc's NULL dies by SIGSEGV once the address space (RLIMIT_AS)
 // is used up. This handler tells that apart from an ordinary crash: if the process's size
 // (/proc/self/statm, in pages) is within 64 MiB of the limit, the probe exits with 4, the
@@ -70,6 +77,7 @@ void catch_memory_faults() {
     sigaction(SIGSEGV, &sa, nullptr);
     sigaction(SIGBUS, &sa, nullptr);
 }
+#endif
 
 // One case: case.json in, `out_dir` written. Returns the exit status: 0 done, 3 the lab's code
 // (or the case) threw, 4 out of memory.
@@ -114,6 +122,14 @@ bool forbid_new_processes() {
 #endif
 }
 
+#ifdef _WIN32
+// Windows has no fork(): the grader runs each case of a batch as a probe of its own there
+// (grading_probes.cpp, run_batch), and never asks for --batch.
+int run_batch(const std::string& batch_path) {
+    std::cerr << "probe: " << batch_path << ": no batches on Windows (no fork): run each case with --case\n";
+    return 2;
+}
+#else
 // Whether DIR/case.json is a render case (one that draws with Mesa).
 bool is_render_case(const std::string& case_path) {
     std::ifstream in(case_path);
@@ -264,6 +280,7 @@ int run_batch(const std::string& batch_path) {
     }
     return 0;
 }
+#endif
 
 }  // namespace
 
