@@ -349,7 +349,11 @@ int main(int argc, char** argv) {
     if (c.command == "grade") {
         if (c.positional.empty() && !settings.grade_submission.empty()) c.positional.push_back(settings.grade_submission);
         if (opt.out.empty() && !settings.grade_out.empty()) opt.out = settings.grade_out;
+        if (!c.positional.empty()) c.positional[0] = native_path(c.positional[0]);
     }
+    // (On Windows a path with a non-ASCII letter by its short name: grading_config.cpp.)
+    for (std::string* p : {&opt.config, &opt.out, &opt.shipped_reference})
+        if (!p->empty()) *p = native_path(*p);
     if (c.command == "rubric-keys") {
         std::cout << grader::rubric_schema::markdown();
         return 0;

@@ -108,6 +108,10 @@ struct Config {
 };
 
 Config load_config(const std::string& path);
+// A path given to the grader (UTF-8) as its strings hold paths: itself on POSIX; on Windows
+// a path with a non-ASCII letter by its short name where the file system has one
+// (grading_config.cpp says why).
+std::string native_path(const std::string& utf8);
 
 // What the grader's environment says, read once (read_settings, grading_config.cpp) into the
 // options of a run; nothing else of the grader reads an environment variable.

@@ -17,6 +17,46 @@ void parallel_for(std::size_t n, int threads, const std::function<void(std::size
         bumplab::Chunks::single);
 }
 
+#ifdef _WIN32
+// A UTF-8 path of the configuration as the grader's strings hold paths on Windows. The grader
+// passes paths around as std::string, and MinGW's libstdc++ makes a std::filesystem::path of a
+// narrow string byte by byte, not as UTF-8 (framework/platform.hpp): a folder named
+// "Kit für Studierende" would be another folder to it. So a path with a non-ASCII letter is
+// given by its short (8.3) name, which is ASCII and names the same file, as far as the path
+// exists (the rest appended: an output folder not made yet). Where the file system keeps no
+// short names the path stays as it was, and a file beyond it fails to open, named.
+std::string native_path(const std::string& utf8) {
+    if (std::all_of(utf8.begin(), utf8.end(), [](char c) { return (unsigned char)c < 0x80; })) return utf8;
+    fs::path full = fs::absolute(bumplab::path_from_utf8(utf8)), rest;
+    std::error_code ec;
+    while (!full.empty() && !fs::exists(full, ec) && full.has_relative_path()) {
+        rest = full.filename() / rest;
+        full = full.parent_path();
+    }
+    std::wstring shorter(32768, L'\0');
+    const DWORD n = GetShortPathNameW(full.c_str(), shorter.data(), DWORD(shorter.size()));
+    if (n == 0 || n >= shorter.size()) return utf8;
+    shorter.resize(n);
+    const std::string made = bumplab::utf8_from_path(rest.empty() ? fs::path(shorter) : fs::path(shorter) / rest);
+    return std::all_of(made.begin(), made.end(), [](char c) { return (unsigned char)c < 0x80; }) ? made : utf8;
+}
+
+// Every path of the configuration so (native_path).
+void native_paths(Config& c) {
+    for (std::string* p : {&c.source_dir, &c.build_dir, &c.cxx, &c.core_lib, &c.solution_lib_dir, &c.student_lib_dir,
+                           &c.rubric_dir, &c.pch})
+        if (!p->empty()) *p = native_path(*p);
+    for (auto& d : c.include_dirs) d = native_path(d);
+    for (auto& l : c.core_link)
+        if (l.rfind("-", 0) != 0) l = native_path(l);
+    for (auto& lab : c.labs)
+        for (std::string* p : {&lab.scene_dir, &lab.probe, &lab.probe_lib, &lab.code_import})
+            if (!p->empty()) *p = native_path(*p);
+}
+#else
+std::string native_path(const std::string& path) { return path; }
+#endif
+
 Config load_config(const std::string& path) {
     std::ifstream in(path);
     if (!in) throw bumplab::Error(path + ": cannot open the grader's configuration", "build first: ./bumplab build");
@@ -40,6 +80,10 @@ Config load_config(const std::string& path) {
         lab.code_import = l.value("code_import", "");
         c.labs.push_back(lab);
     }
+#ifdef _WIN32
+    native_paths(c);
+    if (!c.pch.empty() && !fs::exists(c.pch + ".gch")) c.pch.clear();
+#endif
     return c;
 }
 
