@@ -97,6 +97,7 @@ inline const std::string kProgramSuffix = "";
 // are the direct sandbox's, which run as the grader's user anyway), true.
 bool private_folder(const fs::path& dir, int mode);
 
+
 struct Config {
     std::string source_dir, build_dir, cxx, core_lib, solution_lib_dir, student_lib_dir, rubric_dir;
     std::vector<std::string> core_link;  // what core_lib needs, after it on the link line (-lstb, libz)
@@ -108,6 +109,11 @@ struct Config {
 };
 
 Config load_config(const std::string& path);
+// What a compile's and a probe's environment add to the fixed one (isolation.hpp,
+// child_environment): on Windows PATH with the compiler's folder first, where MSYS2 keeps the
+// DLLs that its g++'s programs (cc1plus.exe: libgmp, libisl...) and a build's programs
+// (libstdc++, glfw3.dll) load; elsewhere nothing.
+std::vector<std::string> windows_path(const Config& cfg);
 // A path given to the grader (UTF-8) as its strings hold paths: itself on POSIX; on Windows
 // a path with a non-ASCII letter by its short name where the file system has one
 // (grading_config.cpp says why).

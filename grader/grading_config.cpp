@@ -22,23 +22,34 @@ void parallel_for(std::size_t n, int threads, const std::function<void(std::size
 // passes paths around as std::string, and MinGW's libstdc++ makes a std::filesystem::path of a
 // narrow string byte by byte, not as UTF-8 (framework/platform.hpp): a folder named
 // "Kit für Studierende" would be another folder to it. So a path with a non-ASCII letter is
-// given by its short (8.3) name, which is ASCII and names the same file, as far as the path
-// exists (the rest appended: an output folder not made yet). Where the file system keeps no
-// short names the path stays as it was, and a file beyond it fails to open, named.
+// given by its short (8.3) name, which is ASCII and names the same file, up to its last
+// non-ASCII component (which must exist; the rest, an output folder not made yet among them,
+// is appended as it is). Where the file system keeps no short names the path stays as it was,
+// and a file beyond it fails to open, named.
 std::string native_path(const std::string& utf8) {
-    if (std::all_of(utf8.begin(), utf8.end(), [](char c) { return (unsigned char)c < 0x80; })) return utf8;
-    fs::path full = fs::absolute(bumplab::path_from_utf8(utf8)), rest;
-    std::error_code ec;
-    while (!full.empty() && !fs::exists(full, ec) && full.has_relative_path()) {
-        rest = full.filename() / rest;
-        full = full.parent_path();
+    auto ascii = [](const std::string& t) {
+        return std::all_of(t.begin(), t.end(), [](char c) { return (unsigned char)c < 0x80; });
+    };
+    if (ascii(utf8)) return utf8;
+    // The path up to its last component with a non-ASCII letter by its short name; the rest as
+    // it is (a file's own name kept: the probe's library is looked for by it).
+    fs::path head, rest;
+    bool in_rest = false;
+    const fs::path full = fs::absolute(bumplab::path_from_utf8(utf8));
+    std::vector<fs::path> parts(full.begin(), full.end());
+    std::size_t last = 0;
+    for (std::size_t k = 0; k < parts.size(); ++k)
+        if (!ascii(bumplab::utf8_from_path(parts[k]))) last = k;
+    for (std::size_t k = 0; k < parts.size(); ++k) {
+        in_rest = in_rest || k > last;
+        (in_rest ? rest : head) /= parts[k];
     }
     std::wstring shorter(32768, L'\0');
-    const DWORD n = GetShortPathNameW(full.c_str(), shorter.data(), DWORD(shorter.size()));
-    if (n == 0 || n >= shorter.size()) return utf8;
+    const DWORD n = GetShortPathNameW(head.c_str(), shorter.data(), DWORD(shorter.size()));
+    if (n == 0 || n >= shorter.size()) return utf8;  // not there, or no short names here
     shorter.resize(n);
     const std::string made = bumplab::utf8_from_path(rest.empty() ? fs::path(shorter) : fs::path(shorter) / rest);
-    return std::all_of(made.begin(), made.end(), [](char c) { return (unsigned char)c < 0x80; }) ? made : utf8;
+    return ascii(made) ? made : utf8;
 }
 
 // Every path of the configuration so (native_path).
@@ -102,6 +113,18 @@ bool private_folder(const fs::path& dir, int mode) {
     return true;
 #else
     return ::chmod(dir.c_str(), mode_t(mode)) == 0;
+#endif
+}
+
+std::vector<std::string> windows_path(const Config& cfg) {
+#ifdef _WIN32
+    const char* root = std::getenv("SystemRoot");
+    const std::string system_root = root ? root : "C:\\Windows";
+    const fs::path compiler = bumplab::path_from_utf8(cfg.cxx).parent_path().make_preferred();
+    return {"PATH=" + bumplab::utf8_from_path(compiler) + ";" + system_root + "\\System32;" + system_root};
+#else
+    (void)cfg;
+    return {};
 #endif
 }
 

@@ -122,7 +122,8 @@ ProbeStage stage_probe(Work& w, const std::vector<ProbeJob>& jobs, std::size_t g
     // Where the probe's loader finds the libraries (probe_launcher.cpp): LD_LIBRARY_PATH on
     // Linux, BUMPLAB_PROBE_LIBRARIES on Windows.
 #ifdef _WIN32
-    st.env = {"BUMPLAB_PROBE_LIBRARIES=" + v.at("lib"), "BUMPLAB_SCENES=" + v.at("scenes")};
+    st.env = windows_path(cfg);
+    st.env.insert(st.env.end(), {"BUMPLAB_PROBE_LIBRARIES=" + v.at("lib"), "BUMPLAB_SCENES=" + v.at("scenes")});
 #else
     st.env = {"LD_LIBRARY_PATH=" + v.at("lib"), "BUMPLAB_SCENES=" + v.at("scenes")};
 #endif

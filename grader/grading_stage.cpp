@@ -260,7 +260,7 @@ std::string compile_lab(Work& w, const LabInfo& lab, const fs::path& work, const
     const fs::path build_dir = work / ("build-" + lab.id), library = code_library(lab.id);
     cmd.push_back("-o");
     cmd.push_back(compile_arg(view, view.writable("build", build_dir) + "/" + library.string()));
-    const grader::RunResult r = w.sandbox.run({cmd, &view, view.at(""), {}, compile_limits});
+    const grader::RunResult r = w.sandbox.run({cmd, &view, view.at(""), windows_path(cfg), compile_limits});
     verdict = r.verdict;
     std::error_code ec;
     if (r.verdict == grader::Verdict::ok) {

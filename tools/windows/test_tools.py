@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The quick part of the Windows and macOS checks, for ./bumplab test (the checks themselves,
 tools/windows-check and tools/macos-profile-check, take 5 to 15 minutes and run by hand):
-the judges they rely on (doctest_results.py, compare_pngs.py --max-fraction) on made-up
+the judges they rely on (doctest_results.py, compare_pngs.py --max-fraction, compare_checks.py) on made-up
 inputs, the scripts' syntax, and the presets and the vcpkg manifest as files CMake and vcpkg
 read. Usage: test_tools.py ROOT. Exits 1 with the failures listed."""
 import json
@@ -78,6 +78,31 @@ with tempfile.TemporaryDirectory() as d:
     os.remove(os.path.join(c, "i.png"))
     expect("compare_pngs: a missing image fails", run(compare + [a, c]) == 1)
     expect("compare_pngs: an empty expected folder fails", run(compare + [c, a]) == 1)
+
+def results(tests):
+    return {"score": sum(t[2] for t in tests), "tests": [
+        {"name": n, "status": st, "score": sc, "max_score": mx, "output": st} for n, st, sc, mx in tests]}
+
+
+def compare_checks(linux, windows, what):
+    with tempfile.TemporaryDirectory() as d:
+        paths = [os.path.join(d, n) for n in ("linux.json", "windows.json")]
+        for path, res in zip(paths, (linux, windows)):
+            with open(path, "w") as f:
+                json.dump(res, f)
+        return run([sys.executable, os.path.join(ROOT, "tools/windows/compare_checks.py"), *paths, what])
+
+
+solved = results([("L01.T1 a", "passed", 3, 3), ("L01.T4 render", "passed", 2, 2)])
+stubbed = results([("L01.T1 a", "failed", 0, 3), ("L01.T4 given", "passed", 0, 0)])
+expect("compare_checks: the same full marks hold for 'solutions'", compare_checks(solved, solved, "solutions") == 0)
+expect("compare_checks: the stubs' same failures hold for 'stubs'", compare_checks(stubbed, stubbed, "stubs") == 0)
+expect("compare_checks: full marks are not the stubs'", compare_checks(solved, solved, "stubs") == 1)
+expect("compare_checks: a test failed under Wine only fails",
+       compare_checks(solved, results([("L01.T1 a", "passed", 3, 3), ("L01.T4 render", "failed", 0, 2)]), "solutions") == 1)
+expect("compare_checks: a test missing under Wine fails",
+       compare_checks(solved, results([("L01.T1 a", "passed", 3, 3)]), "solutions") == 1)
+expect("compare_checks: a file that is not results.json is 2", compare_checks({"x": 1}, solved, "solutions") == 2)
 
 for script in ("tools/windows-check", "tools/macos-profile-check"):
     expect(f"{script}: bash accepts it", run(["bash", "-n", os.path.join(ROOT, script)]) == 0)
