@@ -27,7 +27,7 @@ Figures (docs/performance.md):
                                                  ./bumplab check LAB: rebuild + self-check)
 
 The submissions are the reference solutions and the corpus' wrong submissions
-(grader/tests/submissions/NN-*) laid over them, in a temporary folder.
+(scenes/NN-topic/instructor-only/corpus/) laid over them, in a temporary folder.
 """
 import json
 import os
@@ -44,6 +44,7 @@ from _common import ROOT, fmt, log, parse_args, row  # noqa: E402
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.join(ROOT, "grader", "tests"))
 from run_corpus import entry_files  # noqa: E402  a corpus entry's files, its patch applied
+import corpus  # noqa: E402  the corpus's entries, by name
 
 
 # The figures of a grading that makes its probe runs: without stored runs (docs/grader.md,
@@ -78,14 +79,9 @@ def submission_from(tmp, name, overlay=None):
 
 
 def wrong_submissions():
-    corpus = os.path.join(ROOT, "grader", "tests", "submissions")
-    if not os.path.isdir(corpus):
-        return []
-    out = []
-    for name in sorted(os.listdir(corpus)):
-        if name[:2].isdigit() and name[2] == "-" and not name.startswith("00"):
-            out.append(os.path.join(corpus, name))
-    return out
+    """The lab's own corpus entries (scenes/NN-topic/instructor-only/corpus/), in name order."""
+    return [folder for name, folder in corpus.entries().items()
+            if name[:2].isdigit() and name[2] == "-" and not name.startswith("00")]
 
 
 def main():
@@ -149,8 +145,7 @@ VARIANTS = ["01-variant-double", "02-variant-double", "03-variant-double", "04-v
 
 
 def variant_submission(tmp):
-    corpus = os.path.join(ROOT, "grader", "tests", "submissions")
-    if not all(os.path.isdir(os.path.join(corpus, v)) for v in VARIANTS):
+    if not all(v in corpus.entries() for v in VARIANTS):
         return None
     dst = submission_from(tmp, "variants")
     for v in VARIANTS:
@@ -218,7 +213,7 @@ def slow_parts(build, tmp, sub, out):
     row("grading a class of 100 full submissions, --jobs 2", seconds, "s", "<= 360",
         f"every render case a run of its own: {fmt(base / 20)} s a submission on 20 of them, "
         f"against {fmt(seconds / n)} s here",
-        f"{n} submissions; 3 of 4 have one corpus mistake (grader/tests/submissions), so most of "
+        f"{n} submissions; 3 of 4 have one corpus mistake (the labs' corpus entries), so most of "
         f"their labs are the solutions; an empty store of stored runs at first (filled here); {load}")
     regrade_class(build, tmp, klass, fifth, seconds, batch)
 

@@ -1,18 +1,21 @@
 # add_lab(NN-topic STUDENT files... SCENE files... [TESTS files...] [GL_TESTS files...]
-#         [USES MM...] [TEST_LINK libraries...] [PROBE NN-topic.cpp])
+#         [USES MM...] [TEST_LINK libraries...] [PROBE probe.cpp])
 #
-# One line per lab. STUDENT names the files a student edits, found in labs/NN-topic/ and, with
-# the same names, in solutions/NN-topic/; their .cpp files form the lab library, the others
-# (shaders) are read at run time from the same folder. SCENE and the tests live in
-# scenes/NN-topic/ with the lab's header (labNN.hpp), which students do not edit.
+# Called once per lab, by the lab's own scenes/NN-topic/lab.cmake (scenes/CMakeLists.txt
+# includes every one it finds). STUDENT names the files a student edits, found in
+# labs/NN-topic/ and, with the same names, in solutions/NN-topic/; their .cpp files form the
+# lab library, the others (shaders) are read at run time from the same folder. SCENE, the
+# tests and the probe's cases live in scenes/NN-topic/ with the lab's header (labNN.hpp), which
+# students do not edit, and its rubric (rubric.json).
 #
 # Targets, for lab 02: lab02 (student's code) and lab02_solution (the reference; only when
 # solutions/ exists), the test executables lab02_test / lab02_gl_test against the solution, and
 # lab02_student_test / lab02_student_gl_test against the student's code. USES 05 links lab 05's
-# code of the same tree (lab 06 calls lab 05's Lengyel tangents); declare lab 05 first.
-# PROBE adds the grader's probe host labNN_probe (grader/probe_launcher.cpp, then
-# liblabNN_probe.so: grader/probe_main.cpp, the scene and the lab's cases, grader/probes/
-# NN-topic.cpp), which loads the lab's code from liblabNN_code.so at run time: the
+# code of the same tree (lab 06 calls lab 05's Lengyel tangents); a lab's number is above those
+# it uses, so it is included after them.
+# PROBE adds the grader's probe host labNN_probe (grader/probe/probe_launcher.cpp, then
+# liblabNN_probe.so: the probe runtime grader/probe/, the scene and the lab's cases,
+# scenes/NN-topic/probe.cpp), which loads the lab's code from liblabNN_code.so at run time: the
 # stubs' build lies in build/grader/lib/student, the reference's in build/grader/lib/solution,
 # a submission's wherever the grader compiles it.
 # TEST_LINK links more libraries into the TESTS executable and exports its symbols
@@ -148,14 +151,15 @@ function(bumplab_add_probe folder nn student_cpp probe_sources uses trees)
       OUTPUT_NAME ${id}_code
       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/grader/lib/${tree})
   endforeach()
-  # The probe in two parts (grader/probe_launcher.cpp says why): the library that holds the
+  # The probe in two parts (grader/probe/probe_launcher.cpp says why): the library that holds the
   # probe's cases, the scene and the framework, and needs the lab's code (liblabNN_probe.so),
   # and the executable that installs the system call filter and then loads it.
-  # The probe's cases are grader code: grader/probes/NN-topic.cpp, which includes the lab's
-  # header (nothing in scenes/ includes grader/).
-  list(TRANSFORM probe_sources PREPEND ${CMAKE_SOURCE_DIR}/grader/probes/ OUTPUT_VARIABLE probe_files)
+  # The probe's cases are the lab's: scenes/NN-topic/probe.cpp, which includes the lab's
+  # header and the probe runtime (grader/probe/, below the labs: it includes only the framework
+  # and the system call filter).
+  list(TRANSFORM probe_sources PREPEND ${scene_dir}/ OUTPUT_VARIABLE probe_files)
   add_library(${id}_probe_lib SHARED ${probe_files} $<TARGET_OBJECTS:${id}_scene>
-    ${CMAKE_SOURCE_DIR}/grader/probe_render.cpp ${CMAKE_SOURCE_DIR}/grader/probe_main.cpp)
+    ${CMAKE_SOURCE_DIR}/grader/probe/probe_render.cpp ${CMAKE_SOURCE_DIR}/grader/probe/probe_main.cpp)
   target_include_directories(${id}_probe_lib PRIVATE ${scene_dir} ${BUMPLAB_SCENES_DIR})
   target_link_libraries(${id}_probe_lib PRIVATE bumplab_probe ${id}_student_shared)
   foreach(used ${uses})
@@ -168,7 +172,7 @@ function(bumplab_add_probe folder nn student_cpp probe_sources uses trees)
   # started without it fails at once instead of quietly loading the stubs.
   set_target_properties(${id}_probe_lib PROPERTIES SKIP_BUILD_RPATH ON OUTPUT_NAME ${id}_probe
     LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/grader/lib/probe)
-  add_executable(${id}_probe ${CMAKE_SOURCE_DIR}/grader/probe_launcher.cpp)
+  add_executable(${id}_probe ${CMAKE_SOURCE_DIR}/grader/probe/probe_launcher.cpp)
   target_compile_definitions(${id}_probe PRIVATE BUMPLAB_PROBE_LIBRARY="lib${id}_probe.so")
   target_link_libraries(${id}_probe PRIVATE bumplab_probe_filter ${CMAKE_DL_LIBS})  # grader/CMakeLists.txt
   target_compile_options(${id}_probe PRIVATE -Wall -Wextra)

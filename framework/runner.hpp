@@ -54,7 +54,7 @@ struct View {
 
 // Creates an offscreen context, inits the scene once (with ctx.settings) and renders each view
 // into a fresh framebuffer, in order: the grader's render cases that differ only in what
-// draw() reads (grader/probe_render.cpp). Each view is drawn as render_offscreen() draws its
+// draw() reads (grader/probe/probe_render.cpp). Each view is drawn as render_offscreen() draws its
 // one frame, through draw_frame(), which resets the state a frame depends on; scenes keep
 // what init() made and read the rest from the Frame. Throws Error.
 std::vector<Image> render_offscreen_views(Scene& scene, const SceneContext& ctx, const std::vector<View>& views, const std::string& backend = "",

@@ -101,11 +101,13 @@ checks=$((checks + 1)); [ -s "$WORK/p.ls" ] && fail "write_png, full disk: left 
 
 # --- The grader: a configuration of its own whose rubrics lie in WORK/rubrics.
 mkdir -p "$WORK/rubrics" "$WORK/empty"
-cp "$SRC"/grader/rubrics/*.json "$WORK/rubrics/"
 python3 - "$BUILD/grader/config.json" "$WORK/config.json" "$WORK/rubrics" <<'PY'
-import json, sys
+import json, os, shutil, sys
 c = json.load(open(sys.argv[1]))
-c["rubric_dir"] = sys.argv[3]
+for lab in c["labs"]:  # each lab's rubric, copied: WORK/rubrics/NN-topic.json
+    copy = os.path.join(sys.argv[3], lab["folder"] + ".json")
+    shutil.copy(lab["rubric"], copy)
+    lab["rubric"] = copy
 json.dump(c, open(sys.argv[2], "w"), indent=1)
 PY
 RUBRIC="$WORK/rubrics/01-normalization-cubemap.json"
@@ -114,7 +116,7 @@ grade() { "$GRADER" --config "$WORK/config.json" grade "$@" --labs 01 --jobs 2; 
 # 4. Malformed rubrics: exit 2, the file and the fault named, a results.json that says so.
 bad_rubric() {  # bad_rubric NAME PATTERN PYTHON-EDIT (of `r`, the parsed rubric) | --text TEXT
   local name="$1" pattern="$2"; shift 2
-  cp "$SRC/grader/rubrics/01-normalization-cubemap.json" "$RUBRIC"
+  cp "$SRC/scenes/01-normalization-cubemap/rubric.json" "$RUBRIC"
   if [ "$1" = --text ]; then printf '%s' "$2" > "$RUBRIC"; else
     python3 -c "import json,sys; r=json.load(open(sys.argv[1])); $1; json.dump(r, open(sys.argv[1],'w'))" "$RUBRIC"; fi
   rm -rf "$WORK/out"
@@ -147,7 +149,7 @@ bad_rubric "a submission's shader beside the submission's code" "test 9 \('L01[^
 bad_rubric "a source among the submission's files" "test 9 \('L01[^']*'\): case.student_files: \"cubemap.cpp\" is a source file" 'r["tests"][8]["run_with"]="reference"; r["tests"][8]["case"]["student_files"]=["cubemap.cpp"]'
 bad_rubric "a misspelt cause" "test 9 \('L01[^']*'\): compare.causes has an unknown key 'unlt'" 'r["tests"][8]["compare"]["causes"]={"unlt": "x"}'
 bad_rubric "partial credit without groups" "test 3 \('L01[^']*'\): compare.partial_credit is true without groups and a partial_credit_note" 'r["tests"][2]["compare"]["partial_credit"]=True'
-cp "$SRC/grader/rubrics/01-normalization-cubemap.json" "$RUBRIC"
+cp "$SRC/scenes/01-normalization-cubemap/rubric.json" "$RUBRIC"
 
 # The schema (grader/rubric_schema.cpp) against the code and the doc: its compare keys are the
 # ones the metrics, grading_score.cpp and grading_grade.cpp name (tolerance_note and partial_credit_note are read by

@@ -62,7 +62,7 @@ if(BUMPLAB_LINUX_SANDBOX)
 else()
   add_library(bumplab_probe_filter INTERFACE)
 endif()
-add_library(bumplab_probe STATIC probe.cpp)
+add_library(bumplab_probe STATIC probe/probe.cpp)
 target_link_libraries(bumplab_probe PUBLIC bumplab_gl nlohmann_json::nlohmann_json bumplab_probe_filter)
 target_include_directories(bumplab_probe PUBLIC ${CMAKE_SOURCE_DIR})
 set_target_properties(bumplab_probe PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -148,7 +148,7 @@ foreach(folder ${labs})
   list(TRANSFORM uses PREPEND "\"" OUTPUT_VARIABLE qu)
   list(TRANSFORM qu APPEND "\"")
   list(JOIN qu ", " uses_json)
-  list(APPEND lab_entries "    {\"folder\": \"${folder}\", \"id\": \"${nn}\", \"files\": [${files_json}], \"uses\": [${uses_json}], \"scene_dir\": \"${dir}\", \"probe\": \"$<TARGET_FILE:lab${nn}_probe>\", \"probe_lib\": \"$<TARGET_FILE:lab${nn}_probe_lib>\"}")
+  list(APPEND lab_entries "    {\"folder\": \"${folder}\", \"id\": \"${nn}\", \"files\": [${files_json}], \"uses\": [${uses_json}], \"scene_dir\": \"${dir}\", \"probe\": \"$<TARGET_FILE:lab${nn}_probe>\", \"probe_lib\": \"$<TARGET_FILE:lab${nn}_probe_lib>\", \"rubric\": \"${dir}/rubric.json\"}")
 endforeach()
 list(JOIN lab_entries ",\n" labs_json)
 # What libbumplab_core.a needs, linked into every student library the grader compiles (so the
@@ -177,7 +177,6 @@ file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/grader/config.json CONTENT "{
   \"include_dirs\": [\"${CMAKE_SOURCE_DIR}\", \"${CMAKE_SOURCE_DIR}/scenes\"],
   \"solution_lib_dir\": \"${CMAKE_BINARY_DIR}/grader/lib/solution\",
   \"student_lib_dir\": \"${CMAKE_BINARY_DIR}/grader/lib/student\",
-  \"rubric_dir\": \"${CMAKE_SOURCE_DIR}/grader/rubrics\",
   \"labs\": [
 ${labs_json}
   ]
@@ -188,20 +187,23 @@ if(NOT have_grader_tests)
   return()
 endif()
 
-# The corpus of submissions (grader/tests/submissions/NAME): wrong ones, each with one
-# mistake and the diagnostic it must get, and correct variants that must get full marks.
+# The corpus of submissions: wrong ones, each with one mistake and the diagnostic it must get,
+# and correct variants that must get full marks. A lab's entries live in its own folder
+# (scenes/NN-topic/instructor-only/corpus/NAME), those of no one lab (the solutions whole, the
+# attacks) in grader/tests/submissions/NAME; grader/tests/corpus.py finds an entry by its NAME.
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
-file(GLOB corpus RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/tests/submissions
-     CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/submissions/*/expect.json)
+file(GLOB corpus CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/submissions/*/expect.json
+     ${CMAKE_SOURCE_DIR}/scenes/*/instructor-only/corpus/*/expect.json)
 foreach(entry ${corpus})
-  get_filename_component(name ${entry} DIRECTORY)
+  get_filename_component(entry_dir ${entry} DIRECTORY)
+  get_filename_component(name ${entry_dir} NAME)
   add_test(NAME "grader corpus: ${name}"
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_corpus.py --build ${CMAKE_BINARY_DIR} ${name})
   # 77: an entry that tests the jail where the jail cannot run (run_corpus.py, "needs_jail").
   set_tests_properties("grader corpus: ${name}" PROPERTIES SKIP_RETURN_CODE 77)
   # "both_sandboxes": true: graded a second time without bubblewrap (BUMPLAB_SANDBOX=rlimits),
   # where the attack is one on what the grader reads, which no jail changes.
-  file(READ ${CMAKE_CURRENT_SOURCE_DIR}/tests/submissions/${entry} entry_json)
+  file(READ ${entry} entry_json)
   string(JSON both ERROR_VARIABLE not_both GET "${entry_json}" both_sandboxes)
   if(both)
     add_test(NAME "grader corpus (fallback): ${name}"

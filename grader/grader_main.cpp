@@ -179,7 +179,7 @@ int grade_and_report(Work& w, Options& opt, bool check, std::ostream& log = std:
     }
     // Every rubric first: a broken one stops grading before anything is compiled.
     for (const auto& lab : w.cfg.labs)
-        if (selected(opt, lab)) load_rubric(w.cfg, lab);
+        if (selected(opt, lab)) load_rubric(lab);
     fs::create_directories(opt.out);
     // An earlier run's reports must not outlive a run that fails (a full disk).
     for (const char* stale : {"results.json", "report.html"}) fs::remove(fs::path(opt.out) / stale);

@@ -77,11 +77,12 @@ void parallel_for(std::size_t n, int threads, const std::function<void(std::size
 
 struct LabInfo {
     std::string folder, id, scene_dir, probe, probe_lib;  // probe_lib: liblabNN_probe.so
+    std::string rubric;  // scenes/NN-topic/rubric.json, or a copy a test grades with
     std::vector<std::string> files, uses;
 };
 
 struct Config {
-    std::string source_dir, build_dir, cxx, core_lib, solution_lib_dir, student_lib_dir, rubric_dir;
+    std::string source_dir, build_dir, cxx, core_lib, solution_lib_dir, student_lib_dir;
     std::vector<std::string> core_link;  // what core_lib needs, after it on the link line (-lstb, libz)
     std::vector<std::string> link_flags;  // the linker to use (-fuse-ld=gold where it works)
     std::string pch;  // grader/student_pch.hpp as built, with its .gch beside it (empty: none)
@@ -183,7 +184,7 @@ struct RubricError : bumplab::InputError {
 // is refused by name), every threshold beside its tolerance_note, and every test a key names,
 // so that a mistake in the file stops grading at once with its place named, instead of turning
 // into a "grader error" for every submission or grading silently with a default.
-std::vector<RubricTest> load_rubric(const Config& cfg, const LabInfo& lab);
+std::vector<RubricTest> load_rubric(const LabInfo& lab);
 
 // The tests a student's self-check can run: public, run on the student's code, and needing no
 // other test's outputs (their reference data is shipped in grader/reference).

@@ -16,7 +16,7 @@ int calibrate(Work& w) {
     };
     std::cout << "test | variant | pixels over the test's tolerance | pixels differing at all | largest difference | mean SSIM | verdict\n";
     for (const auto& lab : cfg.labs)
-        for (const auto& t : load_rubric(cfg, lab)) {
+        for (const auto& t : load_rubric(lab)) {
             const json& cmp = t.spec.at("compare");
             if (cmp.at("metric") != "image" || t.spec.at("case").contains("inputs")) continue;
             const std::string sol = cfg.source_dir + "/solutions/" + lab.folder;

@@ -28,12 +28,12 @@ Config load_config(const std::string& path) {
     c.link_flags = j.value("link_flags", std::vector<std::string>{});
     c.pch = j.value("pch", "");
     if (!c.pch.empty() && !fs::exists(c.pch + ".gch")) c.pch.clear();
-    c.student_lib_dir = j.at("student_lib_dir"), c.rubric_dir = j.at("rubric_dir");
+    c.student_lib_dir = j.at("student_lib_dir");
     c.include_dirs = j.at("include_dirs").get<std::vector<std::string>>();
     for (const auto& l : j.at("labs")) {
         LabInfo lab;
         lab.folder = l.at("folder"), lab.id = l.at("id"), lab.scene_dir = l.at("scene_dir"), lab.probe = l.at("probe");
-        lab.probe_lib = l.at("probe_lib");
+        lab.probe_lib = l.at("probe_lib"), lab.rubric = l.at("rubric");
         lab.files = l.at("files").get<std::vector<std::string>>();
         lab.uses = l.value("uses", std::vector<std::string>{});
         c.labs.push_back(lab);
@@ -190,8 +190,8 @@ std::vector<RubricTest> rubric_from(const LabInfo& lab, const fs::path& path, co
 
 }  // namespace
 
-std::vector<RubricTest> load_rubric(const Config& cfg, const LabInfo& lab) {
-    const fs::path path = fs::path(cfg.rubric_dir) / (lab.folder + ".json");
+std::vector<RubricTest> load_rubric(const LabInfo& lab) {
+    const fs::path path = lab.rubric;
     if (!fs::exists(path)) return {};
     std::ifstream in(path, std::ios::binary);
     std::ostringstream bytes;

@@ -568,7 +568,7 @@ grader::Report grade(Work& w, const Options& opt) {
     std::vector<std::vector<RubricTest>> rubrics;
     for (const LabInfo& lab : labs) {
         rubrics.emplace_back();
-        for (const RubricTest& t : load_rubric(cfg, lab))
+        for (const RubricTest& t : load_rubric(lab))
             if (!opt.public_only || self_checkable(t)) rubrics.back().push_back(t);
     }
     std::vector<std::string> compile_errors(labs.size());

@@ -17,13 +17,23 @@ grader::Limits probe_limits(const Work& w, const ProbeJob& job) {
     return lim;
 }
 
+// The files of a lab's folder (scenes/NN-topic/) that its probe reads at run time: shaders,
+// pictures and meshes, by an allowlist of their kinds. Everything else there stays out of the
+// view: the sources, the rubric (its hidden tests), and the whole instructor-only/ folder (the
+// corpus: solution code with one change per entry).
 std::vector<std::string> scene_files(const fs::path& dir) {
-    static const std::set<std::string> sources = {".cpp", ".hpp", ".h", ".txt", ".cmake", ".py", ".md"};
+    static const std::set<std::string> runtime = {".vert", ".frag", ".geom", ".glsl", ".png",
+                                                  ".obj", ".gltf", ".glb", ".bin"};
     std::vector<std::string> out;
     std::error_code ec;
-    for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
-        if (it->is_regular_file(ec) && !sources.count(it->path().extension().string()))
+    for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+        if (it->is_directory(ec) && it->path().filename() == "instructor-only") {
+            it.disable_recursion_pending();
+            continue;
+        }
+        if (it->is_regular_file(ec) && runtime.count(it->path().extension().string()))
             out.push_back(fs::relative(it->path(), dir).generic_string());
+    }
     std::sort(out.begin(), out.end());
     return out;
 }
@@ -365,7 +375,7 @@ void run_batch(Work& w, const std::vector<ProbeJob>& jobs, Prefetched& done,
     w.sandbox.run(child);
     remove_view(w, st);
     g.restore();
-    // The cases' shader caches (grader/probe_main.cpp) are gone too when the batch died before
+    // The cases' shader caches (grader/probe/probe_main.cpp) are gone too when the batch died before
     // removing them: a run folder kept (the reference cache) keeps its outputs only.
     for (const ProbeJob& job : jobs) {
         std::error_code ec;

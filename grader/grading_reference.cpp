@@ -75,7 +75,7 @@ int make_reference(Work& w, const fs::path& out_dir) {
             std::set<std::string> reads;  // the outputs its tests' comparisons read
         };
         std::map<std::string, Shipped> folders_of_lab;  // by shipped_key
-        for (const auto& t : load_rubric(cfg, lab)) {
+        for (const auto& t : load_rubric(lab)) {
             if (!self_checkable(t)) continue;
             const std::string key = shipped_key(t);
             index["labs"][lab.folder][t.name] = key;

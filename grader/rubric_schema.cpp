@@ -305,7 +305,7 @@ const std::vector<Key>& test_keys() {
 
 const std::vector<Key>& case_keys() {
     static const std::vector<Key> keys = {
-        required("kind", T::string, "the probe's case (grader/probes/NN-topic.cpp)"),
+        required("kind", T::string, "the probe's case (scenes/NN-topic/probe.cpp)"),
         {"params", T::object, "{}", "the case's parameters, as that probe reads them"},
         {"inputs", T::object, "{}",
          "outputs of other tests given to the case, by the name the scene reads (below)"},

@@ -102,7 +102,7 @@ struct Caps {
 
 namespace grader {
 
-// A batch case's status.json (grader/probe_main.cpp writes it; the case's process, which ran
+// A batch case's status.json (grader/probe/probe_main.cpp writes it; the case's process, which ran
 // the lab's code, could have rewritten it): every field of the type and range it must have, or
 // nothing, and then the case runs again on its own.
 struct BatchStatus {

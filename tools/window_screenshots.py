@@ -9,14 +9,20 @@ window at 800x600, its third frame (the panel sizes itself in the first two), wi
 
 Writes NN-topic-window.png per lab. The scene's pixels are the offscreen render's; the panel's
 frame-time line is measured, so two runs differ there (and only there). The expected images of
-`./bumplab docs` (docs/images.txt) are offscreen renders and never contain the panel.
+`./bumplab docs` (each lab's instructor-only/images.txt) are offscreen renders and never contain the panel.
 """
 import argparse
 import os
 import subprocess
 import sys
 
-LABS = ["01-normalization-cubemap", "02-brick-wall", "03-two-planes", "04-torus", "05-lengyel", "06-glusphere"]
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def labs():
+    """The labs, from their folders (labs/NN-topic), in order."""
+    return sorted(d for d in os.listdir(os.path.join(ROOT, "labs"))
+                  if d[:2].isdigit() and d[2:3] == "-" and os.path.isdir(os.path.join(ROOT, "labs", d)))
 
 
 def main():
@@ -26,7 +32,7 @@ def main():
     args = ap.parse_args()
     if not os.environ.get("DISPLAY"):
         sys.exit("window_screenshots: no DISPLAY: run it under xvfb-run (see --help)")
-    for lab in LABS:
+    for lab in labs():
         exe = os.path.join(args.bin, "lab%s_solution" % lab[:2])
         out = os.path.join(args.out, lab + "-window.png")
         r = subprocess.run([exe, "--window", "--frames", "3", "--size", "800x600", "--screenshot", out],

@@ -33,7 +33,7 @@ void on_sigsys(int, siginfo_t* info, void* context) {
         if (blocked[i].nr == info->si_syscall) name = blocked[i].name;
 #if defined(__x86_64__)
     // clone is blocked for two reasons: a new namespace (here), or, in a case's process, a
-    // new process (grader/probe_main.cpp, forbid_new_processes). Its flags tell which.
+    // new process (grader/probe/probe_main.cpp, forbid_new_processes). Its flags tell which.
     if (info->si_syscall == SCMP_SYS(clone) && context) {
         const unsigned long flags = (unsigned long)static_cast<ucontext_t*>(context)->uc_mcontext.gregs[REG_RDI];
         if (!(flags & CLONE_THREAD) && !(flags & (CLONE_NEWNS | CLONE_NEWUSER | CLONE_NEWPID | CLONE_NEWNET |

@@ -2,7 +2,7 @@
 """Grades the whole test corpus and compares every verdict and score with an earlier grading.
 
 A change to how the grader runs (its steps, its sandbox) must not change what it says: this
-grades every entry of grader/tests/submissions/ through run_corpus.py (the entries marked
+grades every entry of the corpus (grader/tests/corpus.py) through run_corpus.py (the entries marked
 "both_sandboxes" a second time with BUMPLAB_SANDBOX=rlimits, as ctest does), keeps what the
 grader said (run_corpus.py --keep: its exit status, results.json and the self-check's
 results.json, every field but the timings) and run_corpus.py's own exit status, and compares.
@@ -28,8 +28,10 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import corpus  # noqa: E402  (grader/tests/corpus.py: the entries, by name)
+
 HERE = os.path.dirname(os.path.abspath(__file__))
-CORPUS = os.path.join(HERE, "submissions")
 RUN_CORPUS = os.path.join(HERE, "run_corpus.py")
 ROOT = os.path.dirname(os.path.dirname(HERE))
 TEMPORARY = re.compile(r"bumplab-corpus-[A-Za-z0-9_]{8}")
@@ -40,7 +42,7 @@ def variants(names):
     """(key, entry, extra environment) for each grading ctest makes of the entries."""
     out = []
     for name in names:
-        with open(os.path.join(CORPUS, name, "expect.json")) as f:
+        with open(os.path.join(corpus.entry_dir(name), "expect.json")) as f:
             expect = json.load(f)
         out.append((name, name, {}))
         if expect.get("both_sandboxes"):
@@ -93,7 +95,7 @@ def grade(build, key, name, extra_env, config=None, kept_out=None):
 
 
 def record(build, names, jobs, out):
-    names = names or sorted(n for n in os.listdir(CORPUS) if os.path.isfile(os.path.join(CORPUS, n, "expect.json")))
+    names = names or list(corpus.entries())
     todo = variants(names)
     got = {}
     with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:

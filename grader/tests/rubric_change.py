@@ -1,6 +1,6 @@
 """The rubric changes an instructor makes mid-term, for the regrade's test (test_regrade.py)
 and the bench (bench/grading.py): a copy of the rubrics with them, and a config.json that
-grades with that copy (the build's own, with "rubric_dir" pointing at it).
+grades with that copy (the build's own, each lab's "rubric" naming its copy).
 
 Each lab gets one kind of change, so that the corpus, whose entries grade one or two labs,
 sees every kind: a tolerance loosened (01, 05), a test's points moved (02, 06), a hint added or
@@ -57,14 +57,12 @@ def changed_config(build, tmp, kinds=KINDS):
         config = json.load(f)
     rubrics = os.path.join(tmp, "rubrics-changed")
     os.makedirs(rubrics, exist_ok=True)
-    for name in sorted(os.listdir(config["rubric_dir"])):
-        if not name.endswith(".json"):
-            continue
-        with open(os.path.join(config["rubric_dir"], name)) as f:
+    for lab in config["labs"]:
+        with open(lab["rubric"]) as f:
             rubric = json.load(f)
-        with open(os.path.join(rubrics, name), "w") as f:
-            json.dump(change(name[:2], rubric, kinds), f, indent=1)
-    config["rubric_dir"] = rubrics
+        lab["rubric"] = os.path.join(rubrics, lab["folder"] + ".json")
+        with open(lab["rubric"], "w") as f:
+            json.dump(change(lab["id"], rubric, kinds), f, indent=1)
     path = os.path.join(tmp, "config-changed.json")
     with open(path + ".tmp", "w") as f:
         json.dump(config, f, indent=1)

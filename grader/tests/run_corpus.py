@@ -1,14 +1,15 @@
 #!/usr/bin/env python3
 r"""Grades one submission of the test corpus and checks the grader's verdicts.
 
-grader/tests/submissions/NAME/ holds expect.json and what the submission changes in the labs it
-names; every other file of those labs comes from solutions/ (so a submission makes exactly one
+An entry NAME is a folder (grader/tests/corpus.py finds it: scenes/NN-topic/instructor-only/corpus/NAME/
+for a lab's own mistakes, grader/tests/submissions/NAME/ for the solutions whole and the attacks)
+that holds expect.json and what the submission changes in the labs it names; every other file of those labs comes from solutions/ (so a submission makes exactly one
 mistake, or is a correct variant written differently). The change is change.patch, a unified diff
 against solutions/ as they are now, made from the repository's root with
 
   diff -u --suppress-blank-empty --label solutions/05-lengyel/tangents.cpp \
       --label labs/05-lengyel/tangents.cpp solutions/05-lengyel/tangents.cpp mine/tangents.cpp \
-      >> grader/tests/submissions/NAME/change.patch
+      >> scenes/05-lengyel/instructor-only/corpus/NAME/change.patch
 
 once per file: "+++ labs/NN-topic/FILE" names the file (relative to the submission's root),
 "--- solutions/NN-topic/FILE" its base. It is applied strictly (apply_patch): every context and
@@ -105,8 +106,10 @@ import threading
 import zipfile
 from html import escape as html_escape
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import corpus  # noqa: E402  (grader/tests/corpus.py: the entries, by name)
+
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-CORPUS = os.path.join(ROOT, "grader", "tests", "submissions")
 PATCH = "change.patch"
 FIX = 'update the patch to the solution as it is now (docs/grader.md, "The test corpus")'
 
@@ -289,7 +292,7 @@ def apply_patch(data, solutions, notes=None):
 def entry_files(name, notes=None):
     """The files that corpus entry NAME changes, as staged: {"labs/NN-topic/FILE": bytes}, from the
     whole files in its labs/ and its change.patch applied to solutions/ as they are now."""
-    sub = os.path.join(CORPUS, name)
+    sub = corpus.entry_dir(name)
     files = {}
     given = os.path.join(sub, "labs")
     for folder, _, names in os.walk(given):
@@ -498,12 +501,12 @@ def check_results(results, expect):
     problems = []
     if expect.get("grader_exit", 0) == 0:
         for lab in expect["labs"]:
-            rubric = [f for f in os.listdir(os.path.join(ROOT, "grader", "rubrics")) if f.startswith(lab)]
-            with open(os.path.join(ROOT, "grader", "rubrics", rubric[0])) as f:
+            folder = lab_folder(lab)
+            with open(os.path.join(ROOT, "scenes", folder, "rubric.json")) as f:
                 want = [t["name"] for t in json.load(f)["tests"]]
-            have = [t["name"] for t in results["tests"] if t.get("tags") == [rubric[0][:-5]]]
+            have = [t["name"] for t in results["tests"] if t.get("tags") == [folder]]
             if sorted(have) != sorted(want):
-                problems.append(f"results.json holds {len(have)} tests of {rubric[0][:-5]}, its rubric {len(want)}: "
+                problems.append(f"results.json holds {len(have)} tests of {folder}, its rubric {len(want)}: "
                                 f"{[t['name'] for t in results['tests']][:3]}")
     output = results.get("output", "")
     for t in results["tests"]:
@@ -532,7 +535,7 @@ def main():
             json.dump(kept, f, indent=1, sort_keys=True)
         os.replace(tmp_keep, args.keep)
 
-    with open(os.path.join(CORPUS, args.name, "expect.json")) as f:
+    with open(os.path.join(corpus.entry_dir(args.name), "expect.json")) as f:
         expect = json.load(f)
     with tempfile.TemporaryDirectory(prefix="bumplab-corpus-") as tmp:
         notes = []

@@ -50,8 +50,8 @@ def inodes(folder):
 def labs_giving_reference_data():
     """Labs with a test whose case (the submission's code) is given a reference output."""
     labs = set()
-    for name in sorted(os.listdir(os.path.join(ROOT, "grader", "rubrics"))):
-        with open(os.path.join(ROOT, "grader", "rubrics", name)) as f:
+    for name in sorted(n for n in os.listdir(os.path.join(ROOT, "scenes")) if n[:2].isdigit()):
+        with open(os.path.join(ROOT, "scenes", name, "rubric.json")) as f:
             rubric = json.load(f)
         for t in rubric["tests"]:
             inputs = t["case"].get("inputs", {})

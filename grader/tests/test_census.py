@@ -338,18 +338,20 @@ def main():
         # One test of lab 05: one probe run, one census. The probe's census adds lab 01's two.
         rubrics = os.path.join(tmp, "rubrics")
         os.mkdir(rubrics)
-        rubric = json.load(open(os.path.join(config["rubric_dir"], "05-lengyel.json")))
+        by_folder = {lab["folder"]: lab for lab in config["labs"]}
+        rubric = json.load(open(by_folder["05-lengyel"]["rubric"]))
         rubric["tests"] = rubric["tests"][:1]
-        json.dump(rubric, open(os.path.join(rubrics, "05-lengyel.json"), "w"))
+        by_folder["05-lengyel"]["rubric"] = os.path.join(rubrics, "05-lengyel.json")
+        json.dump(rubric, open(by_folder["05-lengyel"]["rubric"], "w"))
         labs = "05"
         if a.what == "probe":
-            lab01 = json.load(open(os.path.join(config["rubric_dir"], "01-normalization-cubemap.json")))
+            lab01 = json.load(open(by_folder["01-normalization-cubemap"]["rubric"]))
             lab01["tests"] = [t for t in lab01["tests"] if t["name"] in LAB01_TESTS]
             if len(lab01["tests"]) != 2:
                 fail("lab 01's rubric no longer has the tests %s" % (LAB01_TESTS,))
-            json.dump(lab01, open(os.path.join(rubrics, "01-normalization-cubemap.json"), "w"))
+            by_folder["01-normalization-cubemap"]["rubric"] = os.path.join(rubrics, "01-normalization-cubemap.json")
+            json.dump(lab01, open(by_folder["01-normalization-cubemap"]["rubric"], "w"))
             labs = "01,05"
-        config["rubric_dir"] = rubrics
         if a.what == "compile":
             config["cxx"] = os.path.join(HERE, "census", "census-compiler.sh")
         cfg = os.path.join(tmp, "config.json")

@@ -23,12 +23,15 @@ import shutil
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import corpus  # noqa: E402  (grader/tests/corpus.py: the entries, by name)
+
 sys.dont_write_bytecode = True  # nothing is written into the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import run_corpus  # noqa: E402
 from run_corpus import PATCH, CorpusError, apply_patch, parse_patch  # noqa: E402
 
-ROOT, CORPUS = run_corpus.ROOT, run_corpus.CORPUS
+ROOT = run_corpus.ROOT
 SHARED = 0.5  # a whole file with more than this share of its solution's non-blank lines is a copy
 
 failures = []
@@ -41,7 +44,7 @@ def check(ok, what):
 
 
 def entries():
-    return sorted(n for n in os.listdir(CORPUS) if os.path.isfile(os.path.join(CORPUS, n, "expect.json")))
+    return list(corpus.entries())
 
 
 def read(path):
@@ -61,14 +64,14 @@ def staging():
     """(a): every entry stages; every patched file differs from its solution."""
     patches = 0
     for name in entries():
-        with open(os.path.join(CORPUS, name, "expect.json")) as f:
+        with open(os.path.join(corpus.entry_dir(name), "expect.json")) as f:
             expect = json.load(f)
         with tempfile.TemporaryDirectory(prefix="bumplab-corpus-changes-") as tmp:
             try:
                 run_corpus.stage(name, expect, tmp)
             except CorpusError as e:
                 check(False, f"{name}: {e}")
-        if os.path.isfile(os.path.join(CORPUS, name, PATCH)):
+        if os.path.isfile(os.path.join(corpus.entry_dir(name), PATCH)):
             patches += 1
     print(f"{len(entries())} entries staged, {patches} with a {PATCH}")
     check(patches > 0, f"no entry has a {PATCH}")
@@ -77,7 +80,7 @@ def staging():
 def copies():
     """(b): whole files are written anew, not copied from solutions/."""
     for name in entries():
-        given = os.path.join(CORPUS, name, "labs")
+        given = os.path.join(corpus.entry_dir(name), "labs")
         for folder, _, files in os.walk(given):
             for f in sorted(files):
                 rel = os.path.relpath(os.path.join(folder, f), given)
@@ -85,7 +88,7 @@ def copies():
                 if not os.path.isfile(solution):
                     continue  # no counterpart: it can only be stored whole
                 ratio = shared(read(solution), read(os.path.join(folder, f)))
-                stored = f"grader/tests/submissions/{name}/labs/{rel.replace(os.sep, '/')}"
+                stored = os.path.relpath(os.path.join(corpus.entry_dir(name), "labs", rel), ROOT).replace(os.sep, "/")
                 check(ratio <= SHARED, f"{stored} has {ratio:.0%} of the non-blank lines of solutions/{rel}: "
                                        f"store it as {name}/{PATCH} (docs/grader.md, \"The test corpus\")")
 
@@ -100,7 +103,7 @@ def stale_patches():
     """(c): each entry's patch against a solution whose first changed line was edited."""
     tried = 0
     for name in entries():
-        path = os.path.join(CORPUS, name, PATCH)
+        path = os.path.join(corpus.entry_dir(name), PATCH)
         if not os.path.isfile(path):
             continue
         data = read(path)

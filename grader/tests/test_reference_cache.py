@@ -84,7 +84,7 @@ def main():
         def grade(what):
             return finish(start(what))
 
-        with open(os.path.join(ROOT, "grader", "rubrics", lab["folder"] + ".json")) as f:
+        with open(lab["rubric"]) as f:
             by_reference = sum(1 for t in json.load(f)["tests"] if t.get("run_with") == "reference")
         tests, cold = grade("cold cache")
         if len(cold) != tests + by_reference:

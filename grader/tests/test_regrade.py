@@ -5,7 +5,7 @@
   test_regrade.py --build BUILD corpus [--jobs 2] [--only h-|NN-] [NAME...]
   test_regrade.py --build BUILD class
 
-corpus: every entry of grader/tests/submissions/ (those marked "both_sandboxes" a second time
+corpus: every entry (grader/tests/corpus.py; those marked "both_sandboxes" a second time
 without bubblewrap, as ctest grades them) is graded through run_corpus.py three times: with an
 empty store of its own and the rubrics as they are (which fills the store), then with the
 rubrics changed (grader/tests/rubric_change.py: a tolerance, points, a hint, a visibility, a new
@@ -32,11 +32,14 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import corpus  # noqa: E402  (grader/tests/corpus.py: the entries, by name)
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, HERE)
-from compare_corpus import CORPUS, TEMPORARY, differences, grade, variants  # noqa: E402
+from compare_corpus import TEMPORARY, differences, grade, variants  # noqa: E402
 from rubric_change import changed_config  # noqa: E402
 from run_corpus import entry_files  # noqa: E402
 
@@ -72,7 +75,7 @@ def one_entry(build, key, name, env, changed):
     if comparable(again.get("results_bytes")) != comparable(full.get("results_bytes")):
         lines.append(f"{key}: results.json is not the same bytes from the store as afresh")
     t1, t2 = first.get("timings") or {}, again.get("timings") or {}
-    with open(os.path.join(CORPUS, name, "expect.json")) as f:
+    with open(os.path.join(corpus.entry_dir(name), "expect.json")) as f:
         new = 2 if "01" in json.load(f)["labs"] else 0  # its run, and its reference run where not cached yet
     if ran(t2) > ran(t1) - t1.get("cases_stored", 0) + new:
         lines.append(f"{key}: the regrade ran {ran(t2)} cases; the first grading ran {ran(t1)} and stored "
@@ -81,11 +84,11 @@ def one_entry(build, key, name, env, changed):
 
 
 def corpus(build, jobs, names, only):
-    names = names or sorted(n for n in os.listdir(CORPUS) if os.path.isfile(os.path.join(CORPUS, n, "expect.json")))
+    names = names or list(corpus.entries())
     if only:
         names = [n for n in names if (n.startswith("h-") if only == "h-" else not n.startswith("h-"))]
     if not names:
-        print("bumplab-skip: no corpus entries in grader/tests/submissions")
+        print("bumplab-skip: no corpus entries (grader/tests/corpus.py)")
         return 77
     tmp = tempfile.mkdtemp(prefix="bumplab-regrade-")
     try:
@@ -142,7 +145,7 @@ def make_class(klass):
 
 
 def small_class(build):
-    if not os.path.isdir(os.path.join(ROOT, "solutions")) or not os.path.isdir(CORPUS):
+    if not os.path.isdir(os.path.join(ROOT, "solutions")) or not corpus.entries():
         print("bumplab-skip: no solutions/ or corpus here (a student's copy)")
         return 77
     tmp = tempfile.mkdtemp(prefix="bumplab-regrade-class-")

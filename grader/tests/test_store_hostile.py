@@ -23,11 +23,14 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import corpus  # noqa: E402  (grader/tests/corpus.py: the entries, by name)
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, HERE)
-from run_corpus import CORPUS, stage  # noqa: E402
+from run_corpus import stage  # noqa: E402
 
 ENTRY = "h-poison-store"
 TIME = re.compile(rb'"execution_time": [0-9.e+-]+')
@@ -85,7 +88,7 @@ def main():
     ap.add_argument("--sandbox", choices=["rlimits"])
     a = ap.parse_args()
     build = os.path.abspath(a.build)
-    if not os.path.isdir(os.path.join(ROOT, "solutions")) or not os.path.isdir(os.path.join(CORPUS, ENTRY)):
+    if not os.path.isdir(os.path.join(ROOT, "solutions")) or not os.path.isdir(corpus.entry_dir(ENTRY)):
         print(f"bumplab-skip: no solutions/ or no corpus entry {ENTRY} here (a student's copy)")
         return 77
     if a.sandbox and os.geteuid() != 0:
@@ -103,7 +106,7 @@ def main():
         before, wrong = snapshot(store)
         if not before or wrong:
             fail(f"the store after grading the solutions: {len(before)} files; not the grader's alone: {wrong[:10]}")
-        with open(os.path.join(CORPUS, ENTRY, "expect.json")) as f:
+        with open(os.path.join(corpus.entry_dir(ENTRY), "expect.json")) as f:
             expect = json.load(f)
         hostile = os.path.join(tmp, "hostile")
         stage(ENTRY, expect, hostile)

@@ -10,7 +10,7 @@ equal files). Where every test passes, the views must also have cut the probe ru
 (timings.json), or the test would pass with the feature gone.
 
   solutions    every lab's reference solutions as the submission
-  NAME         a corpus entry (grader/tests/submissions/NAME), graded on its labs
+  NAME         a corpus entry (grader/tests/corpus.py finds it by NAME), graded on its labs
 
 usage: test_views.py --build BUILD_DIR solutions|NAME ...
 """
@@ -25,6 +25,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.dont_write_bytecode = True
 from run_corpus import stage  # noqa: E402  a corpus entry's files, its patch applied
+import corpus  # noqa: E402
 
 
 def grade(build, submission, out, labs, views, limits):
@@ -59,7 +60,7 @@ def check(build, tmp, what):
     if what == "solutions":
         submission, labs, limits = os.path.join(ROOT, "solutions"), [], ""
     else:
-        with open(os.path.join(ROOT, "grader", "tests", "submissions", what, "expect.json")) as f:
+        with open(os.path.join(corpus.entry_dir(what), "expect.json")) as f:
             expect = json.load(f)
         submission = os.path.join(tmp, what)
         stage(what, expect, submission)

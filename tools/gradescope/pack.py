@@ -35,8 +35,11 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 INCLUDE = ["CMakeLists.txt", "bumplab", "cmake", "framework", "labs", "solutions", "scenes", "grader",
            "tools/gradescope", "tools/prairielearn"]
 # Test-only parts: the corpus (wrong and hostile submissions), the self-check's shipped data,
-# the test drivers, and the CMake files CMakeLists.txt includes OPTIONAL for the test suite.
+# the test drivers, each lab's instructor-only folder (its corpus entries, handout images and
+# the lists the instructors' checks read), and the CMake files CMakeLists.txt includes OPTIONAL
+# for the test suite.
 EXCLUDE_DIRS = ["grader/tests", "grader/reference"]
+EXCLUDE_PATTERN = re.compile(r"scenes/[^/]+/instructor-only/.*")
 # grader/CMakeLists.txt builds the grader's unit tests (grader/tests/*_test.cpp) wherever
 # grader/tests is: they are kept, the corpus and the other test scripts are not.
 KEEP_PATTERN = re.compile(r"grader/tests/[a-z_]+_test\.cpp")
@@ -83,7 +86,8 @@ def source_files(root):
     for f in sorted(set(files)):
         if not any(f == i or f.startswith(i + "/") for i in INCLUDE):
             continue
-        if f in EXCLUDE_FILES or (any(f.startswith(d + "/") for d in EXCLUDE_DIRS) and not KEEP_PATTERN.fullmatch(f)):
+        if f in EXCLUDE_FILES or EXCLUDE_PATTERN.fullmatch(f) or (
+                any(f.startswith(d + "/") for d in EXCLUDE_DIRS) and not KEEP_PATTERN.fullmatch(f)):
             continue
         if "__pycache__" in f.split("/") or f.endswith(".pyc"):
             continue
@@ -104,7 +108,7 @@ def add(z, name, data, executable=False):
 def check_labs(root, labs):
     for lab in labs:
         if not os.path.isfile(os.path.join(root, "grader", "probes", lab + ".cpp")):
-            fail(f"lab {lab} has no grader probe (grader/probes/{lab}.cpp)", "choose labs the grader can grade")
+            fail(f"lab {lab} has no grader probe (scenes/{lab}/probe.cpp)", "choose labs the grader can grade")
         if not os.path.isdir(os.path.join(root, "solutions", lab)):
             fail(f"solutions/{lab} is missing", "the autograder grades against the reference solutions: pack from the instructors' tree")
 

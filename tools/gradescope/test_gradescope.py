@@ -40,6 +40,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 sys.path.insert(0, os.path.join(ROOT, "grader", "tests"))
 sys.dont_write_bytecode = True
 from run_corpus import entry_files  # noqa: E402  a corpus entry's files, its patch applied
+import corpus  # noqa: E402  the corpus's entries, by name
 LAB = "01-normalization-cubemap"
 LIMIT = 768 * 1024 * 1024  # Gradescope's default: a container of 768 MB (Docker's 768m)
 BUDGET = 768 * 1000 * 1000  # what the measured RSS must stay under
@@ -263,7 +264,8 @@ def main():
         names = z.namelist()
         check("setup.sh" in names and "run_autograder" in names, "setup.sh and run_autograder at the zip's root")
         check(not any(n.startswith(("build", "out/")) for n in names), "no build output in the zip")
-        check(not any(n.startswith(("grader/tests/submissions", "grader/reference/")) for n in names),
+        check(not any(n.startswith(("grader/tests/submissions", "grader/reference/")) or "/instructor-only/" in n
+                      for n in names),
               "no test corpus or self-check data in the zip")
         check(f"solutions/{LAB}/cubemap.cpp" in names, "the reference solutions are in the zip")
         check(z.read("gradescope/labs.txt").decode().split() == [LAB], "the zip grades lab 01 only")
@@ -290,7 +292,7 @@ def main():
     shutil.copy2(os.path.join(source, "run_autograder"), os.path.join(agroot, "run_autograder"))
     submission, results = os.path.join(agroot, "submission"), os.path.join(agroot, "results")
     sol = os.path.join(ROOT, "solutions", LAB)
-    wrong = os.path.join(ROOT, "grader", "tests", "submissions", "01-negative-y-face-flipped")
+    wrong = corpus.entry_dir("01-negative-y-face-flipped")
     expect = json.loads(read(os.path.join(wrong, "expect.json")))
     cases = [
         ("reference-flat", {f: read(os.path.join(sol, f)) for f in sorted(os.listdir(sol))}, {}),

@@ -8,9 +8,12 @@ MIN_LENGTH characters long, is not also a line of the shipped stub of the same f
 (#include, #version, namespace lines, a plain counting loop's header). Comments stay in: a
 solution's comment can say the answer as plainly as its code.
 
-known-overlaps.json (beside this file) lists the lines that are knowingly shared with a file
-a student gets, each with the reason; a hit listed there is reported apart, not as a leak.
+known-overlaps.json (beside this file: the framework's files) and each lab's
+scenes/NN-topic/instructor-only/known-overlaps.json (that lab's files) list the lines that are
+knowingly shared with a file a student gets, each with the reason; a hit listed there is
+reported apart, not as a leak.
 """
+import glob
 import json
 import os
 import re
@@ -70,10 +73,16 @@ def solution_lines(solutions_dir, stubs_dir):
     return found
 
 
-def load_known_overlaps(path=KNOWN_OVERLAPS):
-    """{(repo path, normalized line)} from known-overlaps.json."""
-    with open(path, encoding="utf-8") as f:
-        entries = json.load(f)["overlaps"]
+def load_known_overlaps(path=KNOWN_OVERLAPS, root=None):
+    """{(repo path, normalized line)} from known-overlaps.json and, with root, from every lab's
+    scenes/NN-topic/instructor-only/known-overlaps.json."""
+    paths = [path]
+    if root:
+        paths += sorted(glob.glob(os.path.join(root, "scenes", "[0-9][0-9]-*", "instructor-only", "known-overlaps.json")))
+    entries = []
+    for p in paths:
+        with open(p, encoding="utf-8") as f:
+            entries += json.load(f)["overlaps"]
     known = set()
     for e in entries:
         for line in e["lines"]:

@@ -6,14 +6,17 @@ self-check (./bumplab check), and nothing of what grades them:
 
   in:  bumplab, CMakeLists.txt, CMakePresets.json and vcpkg.json (Windows and macOS: KIT.md),
        README.md (without its instructors' section), the dot files,
-       cmake/ (but the instructors' test hooks), framework/, scenes/, labs/ (the stubs),
+       cmake/ (but the instructors' test hooks), framework/, scenes/ (each lab's folder but
+       its instructor-only/ and with its rubric.json cut to the visible tests), labs/ (the stubs),
        from docs/ only the handouts (docs/labs/), their images, architecture.md,
        conventions.md, reading-the-report.md and platforms.md, grader/ (the grader's sources, to build ./bumplab check) with
-       its rubrics cut to the visible tests and the reference data of those only, KIT.md;
-  out: solutions/, grader/tests/ (the corpus: every submission there is solution code with
-       one change), the rubrics' hidden and after_due_date tests and their reference data,
+       the reference data of the visible tests only, KIT.md;
+  out: solutions/, every lab's scenes/NN-topic/instructor-only/ (its corpus entries: solution
+       code with one change each; its handout images' list; the lists the instructors' checks
+       read), grader/tests/ (the corpus's attacks, the test drivers), the rubrics' hidden and
+       after_due_date tests and their reference data,
        docs/instructor.md, docs/grader.md (the corpus, the calibration tables, the names of
-       the after-due-date tests), docs/images.txt (./bumplab docs, from the solutions), every
+       the after-due-date tests), every
        other page of docs/ (docs/performance.md: bench/ is not in the kit), .ci/,
        tools/, bench/, fuzz/ and every other top-level entry not named above, and build
        outputs (build/, build-*/, out/, node_modules/, .git/).
@@ -46,7 +49,7 @@ EXCLUDED = {
     "cmake/GradescopeTest.cmake": "the instructors' Gradescope packaging test",
     "cmake/PrairieLearnTest.cmake": "the instructors' PrairieLearn packaging test",
     "cmake/Sanitizers.cmake": "the developers' sanitizer builds",
-    "grader/tests": "the corpus: solution code with one change per submission",
+    "grader/tests": "the corpus's attacks and the grader's test drivers",
     "framework/mikktspace.hpp": "the MikkTSpace generator: instructors' code beside the fast Lengyel one",
     "framework/mikktspace.cpp": "the MikkTSpace generator: instructors' code beside the fast Lengyel one",
     "framework/mikktspace_test.cpp": "its test against MikkTSpace's WebAssembly build",
@@ -57,7 +60,6 @@ DOCS_INCLUDED = ["docs/labs", "docs/images", "docs/architecture.md", "docs/conve
 DOCS_WHY = {
     "docs/instructor.md": "the instructors' workflow",
     "docs/grader.md": "the grader's internals: the corpus, calibration, the after-due-date tests",
-    "docs/images.txt": "./bumplab docs renders the images from solutions/",
 }
 # Never copied wherever they are: build outputs and caches.
 SKIP_NAMES = {".git", "node_modules", "__pycache__", ".pytest_cache"}
@@ -101,8 +103,18 @@ def under(path, folders):
     return any(path == f or path.startswith(f + "/") for f in folders)
 
 
+# Inside each lab's own folder (scenes/NN-topic/), what is the instructors' alone: the rule, not
+# a list, so a new lab's folder needs no entry here.
+INSTRUCTOR_ONLY = re.compile(r"^(scenes/[^/]+/instructor-only)(/|$)")
+INSTRUCTOR_ONLY_WHY = ("each lab's corpus entries (solution code with one change each), its handout images' "
+                       "list (rendered from solutions/) and the lists the instructors' checks read")
+
+
 def excluded(path):
     """(the excluded path, why), or None for a path of the kit."""
+    m = INSTRUCTOR_ONLY.match(path)
+    if m:
+        return "scenes/*/instructor-only/", INSTRUCTOR_ONLY_WHY
     for e in EXCLUDED:
         if under(path, [e]):
             return e, EXCLUDED[e]
@@ -134,23 +146,20 @@ def kit_readme(text):
 
 
 def kit_rubrics_and_reference(root, kit, report):
-    """grader/rubrics/*.json with the visible tests only; grader/reference/ with the data of
-    the self-checkable ones only."""
-    rubric_dir = os.path.join(root, "grader", "rubrics")
+    """Each lab's scenes/NN-topic/rubric.json with the visible tests only; grader/reference/
+    with the data of the self-checkable ones only."""
     index = reference_index(root)
     kept_reference = set()
-    for name in sorted(os.listdir(rubric_dir)):
-        path = "grader/rubrics/" + name
-        if not name.endswith(".json"):
-            report["left out"].append((path, "not a rubric"))
+    for lab in lab_folders(root):
+        path = "scenes/%s/rubric.json" % lab
+        if not os.path.isfile(os.path.join(root, path)):
             continue
         try:
-            with open(os.path.join(rubric_dir, name), encoding="utf-8") as f:
+            with open(os.path.join(root, path), encoding="utf-8") as f:
                 rubric = json.load(f)
             tests = rubric["tests"]
         except (ValueError, KeyError) as e:
             raise KitError("%s: not a rubric (%s)" % (path, e), "fix the rubric file")
-        lab = name[:-len(".json")]
         kept = [t for t in tests if t.get("visibility", "visible") == KEPT_VISIBILITY]
         for t in tests:
             if t not in kept:
@@ -185,6 +194,15 @@ def kit_rubrics_and_reference(root, kit, report):
             rel = "grader/reference/%s/%s" % (lab, test)
             if rel not in kept_reference:
                 report["left out"].append((rel, "the data of no visible self-checked test"))
+
+
+def lab_folders(root):
+    """The labs, from their folders in labs/ (NN-topic), in order."""
+    return sorted(d for d in os.listdir(os.path.join(root, "labs"))
+                  if re.match(r"^[0-9][0-9]-", d) and os.path.isdir(os.path.join(root, "labs", d)))
+
+
+RUBRIC = re.compile(r"^scenes/[0-9][0-9]-[^/]+/rubric\.json$")  # written cut, by kit_rubrics_and_reference
 
 
 def check_stubs(root):
@@ -233,7 +251,7 @@ def build_kit(root, kit):
     for top in TOP_DIRS:
         count = 0
         for path in walk_files(root, top):
-            if path.startswith(("grader/rubrics/", "grader/reference/")):
+            if path.startswith("grader/reference/") or RUBRIC.match(path):
                 continue
             e = excluded(path)
             if e:
@@ -248,11 +266,12 @@ def build_kit(root, kit):
     shutil.copy2(os.path.join(HERE, "KIT.md"), os.path.join(kit, "KIT.md"))
     # Last: no solution code anywhere in what was written.
     lines = leaks.solution_lines(os.path.join(root, "solutions"), os.path.join(root, "labs"))
-    found, known = leaks.scan(kit, lines, leaks.load_known_overlaps())
+    found, known = leaks.scan(kit, lines, leaks.load_known_overlaps(root=root))
     if found:
         raise KitError("the kit would hold solution code (%d lines):\n%s" % (len(found), leaks.describe(found)),
                        "remove those lines from the files named (or, if a line gives nothing away, list it with "
-                       "the reason in tools/student-kit/known-overlaps.json), then make the kit again")
+                       "the reason in tools/student-kit/known-overlaps.json or, for a lab's file, its "
+                       "scenes/NN-topic/instructor-only/known-overlaps.json), then make the kit again")
     report["known overlaps"] = len(known)
     return report
 
@@ -320,7 +339,8 @@ def main():
     print("left out:")
     for path, why in report["left out"]:
         print("  %s: %s" % (path, why))
-    print("no solution code found (%d known, accepted overlaps: tools/student-kit/known-overlaps.json)"
+    print("no solution code found (%d known, accepted overlaps: tools/student-kit/known-overlaps.json and "
+          "the labs' instructor-only/known-overlaps.json)"
           % report["known overlaps"])
     return 0
 

@@ -11,7 +11,7 @@ does, then use it as a student would.
    lab ("labNN:LNN.Tk ...") and each lab's among them, and nothing else failing;
 4. the solutions copied into the kit's labs/ (a student who is done): ./bumplab test passes
    and ./bumplab check gives full marks on every public self-checked test;
-5. the corpus's wrong lab 05 (grader/tests/submissions/05-no-gram-schmidt, its change.patch
+5. the corpus's wrong lab 05 (scenes/05-lengyel/instructor-only/corpus/05-no-gram-schmidt, its change.patch
    applied to solutions/) copied in:
    ./bumplab check 05 in the kit must give every public test the status and score that the
    instructors' grader (BUILD_DIR's, with solutions/ and the hidden tests) gives it.
@@ -43,6 +43,7 @@ sys.path.insert(0, HERE)
 import leaks  # noqa: E402
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(HERE)), "grader", "tests"))
 import run_corpus  # noqa: E402  the corpus's entries, patches applied
+import corpus  # noqa: E402
 from make_kit import EXCLUDED, reference_index  # noqa: E402
 
 START = time.monotonic()
@@ -84,12 +85,15 @@ def sha(path):
         return hashlib.sha256(f.read()).hexdigest()
 
 
-def rubric_tests(rubric_dir):
+def rubric_tests(tree):
+    """{lab folder: its rubric's tests} of every scenes/NN-topic/rubric.json in tree."""
     out = {}
-    for name in sorted(os.listdir(rubric_dir)):
-        if name.endswith(".json"):
-            with open(os.path.join(rubric_dir, name), encoding="utf-8") as f:
-                out[name[:-5]] = json.load(f)["tests"]
+    scenes = os.path.join(tree, "scenes")
+    for name in sorted(os.listdir(scenes)):
+        path = os.path.join(scenes, name, "rubric.json")
+        if name[:2].isdigit() and os.path.isfile(path):
+            with open(path, encoding="utf-8") as f:
+                out[name] = json.load(f)["tests"]
     return out
 
 
@@ -98,6 +102,9 @@ def check_contents(root, kit):
     for d in ("solutions", "tangents", "grader/tests", ".ci", "tools", ".git"):
         if os.path.exists(os.path.join(kit, d)):
             problems.append("the kit has %s/" % d)
+    for lab in os.listdir(os.path.join(kit, "scenes")):
+        if os.path.exists(os.path.join(kit, "scenes", lab, "instructor-only")):
+            problems.append("the kit has scenes/%s/instructor-only/" % lab)
     # Every path make_kit leaves out (the fast Lengyel and the MikkTSpace generators among them:
     # instructors' code that leaks.py's scan of solutions/ would not see).
     for rel in EXCLUDED:
@@ -108,7 +115,9 @@ def check_contents(root, kit):
             problems.append("the kit has %s" % rel)
     # No file of solutions/ or of the corpus, whole (short shaders included).
     secret = {}
-    for tree in ("solutions", "grader/tests"):
+    trees = ["solutions", "grader/tests"] + ["scenes/%s/instructor-only" % lab for lab in os.listdir(os.path.join(root, "scenes"))
+                                             if os.path.isdir(os.path.join(root, "scenes", lab, "instructor-only"))]
+    for tree in trees:
         for p in files_of(os.path.join(root, tree)):
             if os.path.getsize(p) > 0:
                 secret.setdefault(sha(p), os.path.relpath(p, root))
@@ -124,7 +133,7 @@ def check_contents(root, kit):
     lines = leaks.solution_lines(os.path.join(root, "solutions"), os.path.join(root, "labs"))
     if len(lines) < 50:
         problems.append("only %d distinctive solution lines found: is solutions/ complete?" % len(lines))
-    known = leaks.load_known_overlaps()
+    known = leaks.load_known_overlaps(root=root)
     found, accepted = leaks.scan(kit, lines, known)
     if found:
         problems.append("solution code in the kit:\n" + leaks.describe(found, 50))
@@ -132,8 +141,8 @@ def check_contents(root, kit):
     for f, l in sorted(stale):
         print("note: known-overlaps.json lists a line no longer in the kit: %s: %s" % (f, l))
     # Hidden and after-due-date tests: not in the rubrics, not named anywhere, no reference data.
-    full = rubric_tests(os.path.join(root, "grader", "rubrics"))
-    kit_rubrics = rubric_tests(os.path.join(kit, "grader", "rubrics"))
+    full = rubric_tests(root)
+    kit_rubrics = rubric_tests(kit)
     if sorted(kit_rubrics) != sorted(full):
         problems.append("the kit's rubrics %s are not the tree's %s" % (sorted(kit_rubrics), sorted(full)))
     index = reference_index(root)  # what bumplab_grader reference wrote: the self-checked tests
@@ -293,7 +302,7 @@ def main():
         step("%s in the kit's labs/: ./bumplab check %s, then the instructors' grade"
              % (WRONG_SUBMISSION, WRONG_SUBMISSION[:2]))
         staged = os.path.join(work, "wrong")
-        with open(os.path.join(root, "grader", "tests", "submissions", WRONG_SUBMISSION, "expect.json")) as f:
+        with open(os.path.join(corpus.entry_dir(WRONG_SUBMISSION, root), "expect.json")) as f:
             run_corpus.stage(WRONG_SUBMISSION, json.load(f), staged)
         wrong = os.path.join(staged, "labs")
         for p in files_of(wrong):

@@ -1,5 +1,5 @@
 // The body of every lab's probe: one test case in, plain data files out. It lives in the
-// probe library (liblabNN_probe.so), which the probe's main() (grader/probe_launcher.cpp)
+// probe library (liblabNN_probe.so), which the probe's main() (grader/probe/probe_launcher.cpp)
 // loads once the system call filter is in place.
 //
 //   lab02_probe --case case.json --out DIR
@@ -29,7 +29,7 @@
 
 #include "framework/error.hpp"
 #include "framework/image.hpp"
-#include "grader/probe.hpp"
+#include "grader/probe/probe.hpp"
 #ifdef BUMPLAB_SYSCALL_FILTER
 #include "grader/isolation/syscall_filter.hpp"
 #endif

@@ -5,7 +5,7 @@
 #include "framework/build_paths.hpp"
 #include "framework/error.hpp"
 #include "framework/runner.hpp"
-#include "grader/probe.hpp"
+#include "grader/probe/probe.hpp"
 
 std::unique_ptr<bumplab::Scene> make_lab_scene();
 

@@ -1,4 +1,4 @@
-#include "grader/probe.hpp"
+#include "grader/probe/probe.hpp"
 
 #include <cstring>
 #include <filesystem>

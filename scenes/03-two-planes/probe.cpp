@@ -1,4 +1,4 @@
-// Lab 03's probe: what the grader asks of the lab's code (see grader/probe.hpp).
+// Lab 03's probe: what the grader asks of the lab's code (see grader/probe/probe.hpp).
 //
 // Case kinds:
 //   frames       L03.T1: bitangent(N, T) of the four planes and of random orthonormal frames
@@ -14,7 +14,7 @@
 
 #include "common/common.hpp"
 #include "framework/error.hpp"
-#include "grader/probe.hpp"
+#include "grader/probe/probe.hpp"
 #include "lab03.hpp"
 
 namespace {

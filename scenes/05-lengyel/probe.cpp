@@ -1,10 +1,10 @@
-// Lab 05's probe: what the grader asks of the lab's code (see grader/probe.hpp). Every mesh and
+// Lab 05's probe: what the grader asks of the lab's code (see grader/probe/probe.hpp). Every mesh and
 // every triangle is made here, from the case's parameters, so both trees get the same input.
 #include <cmath>
 #include <random>
 
 #include "framework/error.hpp"
-#include "grader/probe.hpp"
+#include "grader/probe/probe.hpp"
 #include "lab05.hpp"
 #include "vase.hpp"
 

@@ -1,10 +1,10 @@
-// Lab 02's probe: what the grader asks of the lab's code (see grader/probe.hpp).
+// Lab 02's probe: what the grader asks of the lab's code (see grader/probe/probe.hpp).
 #include <cmath>
 #include <random>
 #include <string>
 
 #include "framework/error.hpp"
-#include "grader/probe.hpp"
+#include "grader/probe/probe.hpp"
 #include "lab02.hpp"
 
 static lab02::BrickParams brick_params(const nlohmann::json& p) {

@@ -1,4 +1,4 @@
-// Lab 06's probe: what the grader asks of the lab's code (see grader/probe.hpp). The sphere
+// Lab 06's probe: what the grader asks of the lab's code (see grader/probe/probe.hpp). The sphere
 // cases build SphereArgs themselves from valid arguments, so L06.T2-T4 do not hang on L06.T1.
 #include <cmath>
 #include <limits>
@@ -6,7 +6,7 @@
 
 #include "framework/error.hpp"
 #include "framework/meshio.hpp"
-#include "grader/probe.hpp"
+#include "grader/probe/probe.hpp"
 #include "lab06.hpp"
 
 namespace {

@@ -1,8 +1,8 @@
-// Lab 01's probe: what the grader asks of the lab's code (see grader/probe.hpp).
+// Lab 01's probe: what the grader asks of the lab's code (see grader/probe/probe.hpp).
 #include <cmath>
 
 #include "framework/error.hpp"
-#include "grader/probe.hpp"
+#include "grader/probe/probe.hpp"
 #include "lab01.hpp"
 
 void lab_probe(const probe::Case& c, probe::Writer& out) {

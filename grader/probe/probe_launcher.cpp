@@ -2,7 +2,7 @@
 // not make, then loads the probe itself (liblabNN_probe.so, and with it the lab's code) and
 // runs it.
 //
-//   labNN_probe --case case.json --out DIR      (grader/probe_main.cpp says what it does)
+//   labNN_probe --case case.json --out DIR      (grader/probe/probe_main.cpp says what it does)
 //
 // The order is the point. The lab's library is loaded only after the filter is in place, by
 // dlopen(): its constructors, its IFUNC resolvers and any libc function it overrides run

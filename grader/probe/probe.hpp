@@ -1,6 +1,6 @@
 // The probe side of grading: what a lab's probe writes, and how.
 //
-// A probe is a small executable per lab (grader/probe_launcher.cpp, then liblabNN_probe.so: grader/probe_main.cpp + grader/probes/NN-topic.cpp)
+// A probe is a small executable per lab (grader/probe/probe_launcher.cpp, then liblabNN_probe.so: grader/probe/probe_main.cpp + scenes/NN-topic/probe.cpp)
 // that loads the lab's code from a shared library (the submission's or the reference's) and,
 // for one test case, calls the lab's functions and writes plain data into a folder:
 //
@@ -59,7 +59,7 @@ private:
 
 }  // namespace probe
 
-// Implemented by each lab's grader/probes/NN-topic.cpp. Throws for a case it does not know.
+// Implemented by each lab's scenes/NN-topic/probe.cpp. Throws for a case it does not know.
 void lab_probe(const probe::Case& c, probe::Writer& out);
 
 namespace probe {

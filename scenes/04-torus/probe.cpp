@@ -1,4 +1,4 @@
-// Lab 04's probe: what the grader asks of the lab's code (see grader/probe.hpp).
+// Lab 04's probe: what the grader asks of the lab's code (see grader/probe/probe.hpp).
 //
 // Case kinds (params "tori": a list of [M, N]; "grid": the (s, t) samples per side):
 //   surface   L04.T1, L04.T2: positions and partial derivatives over a grid of (s, t) that
@@ -16,7 +16,7 @@
 
 #include "common/common.hpp"
 #include "framework/error.hpp"
-#include "grader/probe.hpp"
+#include "grader/probe/probe.hpp"
 #include "lab04.hpp"
 
 namespace {
