@@ -392,7 +392,7 @@ def make_archive(path, fmt, trick, submission):
             if trick == "symlink":
                 info = zipfile.ZipInfo("labs/01-normalization-cubemap/normalize.frag.link")
                 info.external_attr = (0o120777 << 16)
-                z.writestr(info, "../../../../grader/rubrics/01-normalization-cubemap.json")
+                z.writestr(info, "../../../../scenes/01-normalization-cubemap/rubric.json")
         return
     with tarfile.open(path, "w:gz") as t:
         for name, data in members + extra:
