@@ -360,7 +360,16 @@ int main(int argc, char** argv) {
             std::cout << sandbox->note() << "\n";
             return sandbox->kind() == "bubblewrap" ? 0 : 1;
         }
-        if (c.command == "reference") return opt.out.empty() ? usage() : make_reference(w, opt.out);
+        if (c.command == "reference") {
+            if (opt.out.empty()) return usage();
+            try {
+                return make_reference(w, opt.out);
+            } catch (const std::exception& e) {
+                Options no_results = opt;  // --out is the data's folder: no results.json goes there
+                no_results.out.clear();
+                return failed(e, no_results);
+            }
+        }
         if (c.command == "store") return store_command(cfg, settings, c.positional);
         if (c.command == "grade-stored") return grade_stored(cfg, settings, *sandbox, w, c);
         if (c.command == "grade") {

@@ -26,11 +26,19 @@ std::string shipped_key(const RubricTest& t) {
 }
 
 json shipped_index(const fs::path& dir) {
-    try {
-        return json::parse(read_file(dir / "index.json"));
-    } catch (const std::exception&) {
-        return json();
+    // Each lab's own index (DIR/NN-topic/index.json), gathered as {"labs": {folder: tests}}; a
+    // lab whose index is missing or not JSON has no entry (its tests then have no data).
+    json index = {{"labs", json::object()}};
+    std::error_code ec;
+    for (auto lab = fs::directory_iterator(dir, ec); !ec && lab != fs::directory_iterator(); lab.increment(ec)) {
+        try {
+            const json one = json::parse(read_file(lab->path() / "index.json"));
+            if (one.value("lab", "") == lab->path().filename().string() && one.at("tests").is_object())
+                index["labs"][lab->path().filename().string()] = one.at("tests");
+        } catch (const std::exception&) {
+        }
     }
+    return index;
 }
 
 std::string shipped_folder(const json& index, const LabInfo& lab, const RubricTest& t) {
@@ -52,23 +60,25 @@ int make_reference(Work& w, const fs::path& out_dir) {
     const Config& cfg = w.cfg;
     ReferenceRuns ref{w, {}, fs::path(cfg.build_dir) / "grader" / "reference-cache"};
     // The folder is replaced whole: only one that holds reference data (or nothing) is.
-    if (fs::exists(out_dir) && !fs::is_empty(out_dir) && !fs::exists(out_dir / "index.json"))
-        throw bumplab::Error(out_dir.string() + " is not reference data (it has files but no index.json), so it is not replaced",
+    // (An index.json at the top is the layout before each lab had its own.)
+    if (fs::exists(out_dir) && !fs::is_empty(out_dir) && shipped_index(out_dir).at("labs").empty() &&
+        !fs::exists(out_dir / "index.json"))
+        throw bumplab::Error(out_dir.string() + " is not reference data (it has files but no lab's index.json), so it is not replaced",
                              "give ./bumplab reference a new or empty folder, or grader/reference");
     // Written beside the target and renamed over it, so a failed run leaves the old data whole.
     const fs::path tmp = out_dir.string() + ".tmp." + std::to_string(::getpid());
     fs::remove_all(tmp);
     fs::create_directories(tmp);
     int tests = 0, folders = 0;
-    // index.json: each lab's self-checked tests and their folders, for the self-check and the
-    // tools that pick the data (tools/student-kit/make_kit.py), so that which tests the
+    // NN-topic/index.json: the lab's self-checked tests and their folders, for the self-check
+    // and the tools that pick the data (tools/student-kit/make_kit.py), so that which tests the
     // self-check runs and where their data is are decided here only (self_checkable,
-    // shipped_key).
-    json index = {{"about", "the self-check's tests and their folders (one per distinct probe case), written by "
-                            "bumplab_grader reference"},
-                  {"labs", json::object()}};
+    // shipped_key). One per lab: a new lab's data is a folder of its own.
     for (const auto& lab : cfg.labs) {
-        index["labs"][lab.folder] = json::object();
+        json index = {{"about", "the self-check's tests of this lab and their folders (one per distinct probe case), "
+                                "written by bumplab_grader reference"},
+                      {"lab", lab.folder},
+                      {"tests", json::object()}};
         struct Shipped {
             ProbeRun run;                 // the case's reference run, made for its first test
             json case_spec;               // the case it answers
@@ -78,7 +88,7 @@ int make_reference(Work& w, const fs::path& out_dir) {
         for (const auto& t : load_rubric(lab)) {
             if (!self_checkable(t)) continue;
             const std::string key = shipped_key(t);
-            index["labs"][lab.folder][t.name] = key;
+            index["tests"][t.name] = key;
             auto [it, first] = folders_of_lab.try_emplace(key);
             if (first) {
                 it->second.run = ref.get(lab, t, {});
@@ -114,8 +124,9 @@ int make_reference(Work& w, const fs::path& out_dir) {
             write_text(dst / "manifest.json", manifest.dump(1) + "\n");
             ++folders;
         }
+        fs::create_directories(tmp / lab.folder);
+        write_text(tmp / lab.folder / "index.json", index.dump(2) + "\n");
     }
-    write_text(tmp / "index.json", index.dump(2) + "\n");
     fs::remove_all(out_dir);
     fs::rename(tmp, out_dir);
     std::cout << tests << " self-checked tests, " << folders << " distinct cases: reference data written to "

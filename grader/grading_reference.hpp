@@ -9,11 +9,13 @@
 
 namespace grader {
 
-// The shipped reference data (grader/reference/, written by make_reference): one folder per
-// distinct probe case of the self-checked tests, named by the case's hash (shipped_key), with
-// only the outputs their comparisons read; index.json maps each test to its folder.
+// The shipped reference data (grader/reference/, written by make_reference): a folder per lab,
+// and in it one folder per distinct probe case of the self-checked tests, named by the case's
+// hash (shipped_key), with only the outputs their comparisons read; the lab's index.json maps
+// each test to its folder.
 std::string shipped_key(const RubricTest& t);
-// DIR/index.json, parsed; null when it is missing or not JSON (every test then has no data).
+// Every DIR/NN-topic/index.json, gathered as {"labs": {folder: {test: case folder}}}; a lab
+// whose index is missing or not JSON has none (its tests then have no data).
 json shipped_index(const fs::path& dir);
 // The folder of a test's data under DIR/LAB, from the index; "" when it has none.
 std::string shipped_folder(const json& index, const LabInfo& lab, const RubricTest& t);
@@ -147,7 +149,7 @@ struct ReferenceRuns {
             const std::string folder = shipped_folder(index, lab, t);
             pr.dir = shipped / lab.folder / folder;
             pr.outputs = std::make_shared<const grader::ProbeOutputs>(
-                folder.empty() ? grader::ProbeOutputs{{}, "grader/reference/index.json has no entry for this test's case", ""}
+                folder.empty() ? grader::ProbeOutputs{{}, "grader/reference/" + lab.folder + "/index.json has no entry for this test's case", ""}
                                : grader::read_outputs((pr.dir / "out").string()));
             pr.ok = pr.outputs->error.empty();
             pr.verdict = pr.ok ? "" : "the shipped reference data is missing or broken: " + pr.outputs->error +

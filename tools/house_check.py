@@ -53,13 +53,14 @@ ALLOWED_FOR_NOW = {
 PARTS = {
     "framework": set(),
     "tangents": {"framework"},                # the fast generator: meshes in, tangents out
-    "scenes": {"framework", "tangents"},      # tangents_main.cpp: the fast generator's command
+    "grader/isolation": {"framework"},
+    "grader/probe": {"framework", "grader/isolation"},  # the probe runtime: its filter, nothing of a lab
+    "scenes": {"framework", "tangents", "grader/probe"},  # tangents_main.cpp; each lab's probe.cpp
     "labs": {"framework", "scenes"},          # a lab's code includes its header (scenes/NN/labNN.hpp)
     "solutions": {"framework", "scenes"},
-    "grader/isolation": {"framework"},
     "grader": {"framework", "scenes", "grader/isolation"},
     "bench": {"framework", "tangents", "scenes"},
-    "fuzz": {"framework", "scenes", "grader", "grader/isolation"},  # the readers' fuzzers
+    "fuzz": {"framework", "scenes", "grader", "grader/isolation", "grader/probe"},  # the readers' fuzzers
     "tools": {"framework", "tangents", "scenes"},
 }
 # Includes that run up the parts on purpose: (includer pattern, included part) -> reason.

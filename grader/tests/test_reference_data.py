@@ -63,11 +63,16 @@ def main():
     for same in by_hash.values():
         if len(same) > 1:
             problems.append("files with the same bytes: " + ", ".join(same))
-    with open(os.path.join(SHIPPED, "index.json")) as f:
-        index = json.load(f)["labs"]
+    index = {}  # each lab's own index: grader/reference/NN-topic/index.json
+    for lab in sorted(os.listdir(SHIPPED)):
+        with open(os.path.join(SHIPPED, lab, "index.json")) as f:
+            doc = json.load(f)
+        if doc.get("lab") != lab:
+            problems.append("grader/reference/%s/index.json names the lab %r" % (lab, doc.get("lab")))
+        index[lab] = doc["tests"]
     folders = {(lab, d) for lab, tests in index.items() for d in tests.values()}
     on_disk = {(lab, d) for lab in os.listdir(SHIPPED) if os.path.isdir(os.path.join(SHIPPED, lab))
-               for d in os.listdir(os.path.join(SHIPPED, lab))}
+               for d in os.listdir(os.path.join(SHIPPED, lab)) if d != "index.json"}
     for lab, d in sorted(on_disk - folders):
         problems.append("grader/reference/%s/%s: no test's data (index.json does not name it)" % (lab, d))
     for lab, d in sorted(folders - on_disk):
@@ -93,10 +98,10 @@ def main():
             if rel.endswith("manifest.json"):
                 if without_renderer(fresh[rel]) != without_renderer(shipped[rel]):
                     problems.append("grader/reference/%s differs from what the grader writes now: run ./bumplab reference" % rel)
-            elif rel == "index.json":
+            elif rel.endswith("index.json"):
                 with open(fresh[rel]) as a, open(shipped[rel]) as b:
                     if json.load(a) != json.load(b):
-                        problems.append("grader/reference/index.json differs from what the grader writes now: run ./bumplab reference")
+                        problems.append("grader/reference/%s differs from what the grader writes now: run ./bumplab reference" % rel)
 
         # 3. A stale index: lab 01's first test pointed at another of lab 01's folders.
         stale = os.path.join(tmp, "stale")
@@ -105,10 +110,10 @@ def main():
         names = sorted(index[lab])
         victim = names[0]
         other = next(index[lab][n] for n in names if index[lab][n] != index[lab][victim])
-        with open(os.path.join(stale, "index.json")) as f:
+        with open(os.path.join(stale, lab, "index.json")) as f:
             doc = json.load(f)
-        doc["labs"][lab][victim] = other
-        with open(os.path.join(stale, "index.json"), "w") as f:
+        doc["tests"][victim] = other
+        with open(os.path.join(stale, lab, "index.json"), "w") as f:
             json.dump(doc, f)
         out = os.path.join(tmp, "check")
         r = subprocess.run([grader, "--config", config, "check", lab, "--reference-data", stale, "--out", out],

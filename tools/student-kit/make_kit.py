@@ -75,16 +75,23 @@ class KitError(Exception):
 
 
 def reference_index(root):
-    """grader/reference/index.json: each lab's self-checked tests and their folders, as
-    bumplab_grader reference wrote them (which tests the self-check runs, and the folders'
-    names, are the grader's to decide: grader/grading_config.cpp, self_checkable and slug)."""
-    path = os.path.join(root, "grader", "reference", "index.json")
-    try:
-        with open(path, encoding="utf-8") as f:
-            return json.load(f)["labs"]
-    except (OSError, ValueError, KeyError) as e:
-        raise KitError("grader/reference/index.json cannot be read (%s)" % e,
-                       "regenerate the reference data with ./bumplab reference, then make the kit again")
+    """{lab: {test: folder}} from each grader/reference/NN-topic/index.json: the lab's
+    self-checked tests and their folders, as bumplab_grader reference wrote them (which tests
+    the self-check runs, and the folders' names, are the grader's to decide:
+    grader/grading_config.cpp, self_checkable and slug)."""
+    out = {}
+    for lab in lab_folders(root):
+        path = os.path.join(root, "grader", "reference", lab, "index.json")
+        try:
+            with open(path, encoding="utf-8") as f:
+                index = json.load(f)
+            if index["lab"] != lab:
+                raise ValueError("it names the lab %r" % index["lab"])
+            out[lab] = index["tests"]
+        except (OSError, ValueError, KeyError) as e:
+            raise KitError("grader/reference/%s/index.json cannot be read (%s)" % (lab, e),
+                           "regenerate the reference data with ./bumplab reference, then make the kit again")
+    return out
 
 
 def walk_files(root, rel_dir):
@@ -183,14 +190,15 @@ def kit_rubrics_and_reference(root, kit, report):
             kept_reference.add(rel)
     # What grader/reference holds besides: stale data, or that of tests no longer public.
     ref_root = os.path.join(root, "grader", "reference")
-    copy_file(root, kit, "grader/reference/index.json")
     for lab in sorted(os.listdir(ref_root)):
-        if lab == "index.json":
-            continue
-        if not os.path.isdir(os.path.join(ref_root, lab)):
+        if lab in index:
+            copy_file(root, kit, "grader/reference/%s/index.json" % lab)
+        if not os.path.isdir(os.path.join(ref_root, lab)) or lab not in index:
             report["left out"].append(("grader/reference/" + lab, "not a lab's folder"))
             continue
         for test in sorted(os.listdir(os.path.join(ref_root, lab))):
+            if test == "index.json":
+                continue
             rel = "grader/reference/%s/%s" % (lab, test)
             if rel not in kept_reference:
                 report["left out"].append((rel, "the data of no visible self-checked test"))

@@ -163,12 +163,12 @@ def check_contents(root, kit):
                         problems.append("%s names the %s test '%s'" % (rel, t["visibility"], t["name"]))
             if t["name"] in index.get(lab, {}):
                 if not visible:
-                    problems.append("grader/reference/index.json lists the %s test '%s'" % (t["visibility"], t["name"]))
+                    problems.append("grader/reference/%s/index.json lists the %s test '%s'" % (lab, t["visibility"], t["name"]))
                 expected_reference.add((lab, index[lab][t["name"]]))
                 self_checked += 1
     ref = os.path.join(kit, "grader", "reference")
     have = {(lab, d) for lab in os.listdir(ref) if os.path.isdir(os.path.join(ref, lab))
-            for d in os.listdir(os.path.join(ref, lab))}
+            for d in os.listdir(os.path.join(ref, lab)) if d != "index.json"}
     for lab, d in sorted(have - expected_reference):
         problems.append("grader/reference/%s/%s: not the data of a self-checked test" % (lab, d))
     for lab, d in sorted(expected_reference - have):
