@@ -139,6 +139,18 @@ endif()
 include(cmake/SystemTests.cmake)
 # Tests of the whole tree's packaging and hardening, each in its own file.
 include(cmake/StudentKitTest.cmake OPTIONAL)   # ./bumplab student-kit, built and tested
+# ./bumplab new-lab in a copy of the tree (tools/new_lab_test.py): the new lab touches only its
+# own folders, and the build, the tests, render, demo, reference, check, grade, docs and the kit
+# all pick it up. It builds the copy through the main build's ccache (only the new lab compiles
+# anew); started early, beside the student kit's test.
+if(BUMPLAB_HAVE_SOLUTIONS AND EXISTS ${CMAKE_SOURCE_DIR}/tools/new_lab_test.py)
+  find_package(Python3 COMPONENTS Interpreter REQUIRED)
+  add_test(NAME "new lab: ./bumplab new-lab 07 --from 02 in a copy of the tree, picked up everywhere"
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tools/new_lab_test.py --root ${CMAKE_SOURCE_DIR}
+            --work ${CMAKE_BINARY_DIR}/new-lab-test --ccache-dir "${BUMPLAB_CCACHE_DIR}")
+  set_tests_properties("new lab: ./bumplab new-lab 07 --from 02 in a copy of the tree, picked up everywhere"
+    PROPERTIES TIMEOUT 1500 LABELS kit COST 300 SKIP_REGULAR_EXPRESSION "bumplab-skip:")
+endif()
 include(cmake/GradescopeTest.cmake OPTIONAL)   # ./bumplab gradescope, in a fake /autograder
 include(cmake/PrairieLearnTest.cmake OPTIONAL) # ./bumplab prairielearn, in a fake /grade
 include(cmake/Sanitizers.cmake OPTIONAL)       # fuzzers and unit tests under ASan + UBSan

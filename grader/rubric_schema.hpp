@@ -1,4 +1,4 @@
-// The keys a rubric may have (grader/rubrics/NN-topic.json), part by part, as the grader reads
+// The keys a rubric may have (scenes/NN-topic/rubric.json), part by part, as the grader reads
 // them: the rubric's own, a test's, its case's, each case input's, and its compare object's,
 // which the metric decides (the tolerances of `vectors` are not those of `image`).
 //

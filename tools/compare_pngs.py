@@ -3,7 +3,7 @@
 
 For each PNG of EXPECTED_DIR also in ACTUAL_DIR (same name): the largest difference of any
 channel (0-255) and the share of pixels where some channel differs by more than the tolerance
-(default 8/255, the render tests' pixel_tolerance: grader/rubrics/*.json). Prints one line per
+(default 8/255, the render tests' pixel_tolerance: scenes/NN-topic/rubric.json). Prints one line per
 image and a last line with the worst of each; exits 1 if a file is missing or the sizes differ,
 if EXPECTED_DIR holds no PNG, and with --max-fraction F (0.005: the render tests' max_fraction)
 if an image has a larger share of pixels over the tolerance.

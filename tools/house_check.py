@@ -41,6 +41,7 @@ SIZED_PARTS = ("framework", "scenes", "tangents", "grader")
 # What the sizes rule leaves out: tests and generated code.
 NOT_SIZED = (
     "*_test.cpp", "*_gl_test.cpp", "*_glu_test.cpp", "*/test_*.py", "grader/tests/*",
+    "scenes/*/instructor-only/*",  # a lab's corpus entries: submissions, test data
     "framework/test_main.cpp", "framework/gl_test_util.hpp",
 )
 

@@ -104,7 +104,7 @@ def main():
             f.write("\nlater text\n")
         doc = open(os.path.join(root, house_check.ARROWS_DOC)).read()
         with open(os.path.join(root, house_check.ARROWS_DOC), "w") as f:
-            f.write(doc.replace("scenes -> framework, tangents", "scenes -> framework"))
+            f.write(doc.replace("scenes -> framework, grader/probe, tangents", "scenes -> framework"))
         rc, out = run(root, build, "--only", "arrows")
         check(rc == 1 and "docs/architecture.md says scenes -> ['framework']" in out,
               "documented arrows that differ from PARTS fail the check", out)

@@ -33,7 +33,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import corpus  # noqa: E402  (grader/tests/corpus.py: the entries, by name)
+import corpus as corpus_entries  # noqa: E402  (grader/tests/corpus.py: the entries, by name)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
@@ -75,7 +75,7 @@ def one_entry(build, key, name, env, changed):
     if comparable(again.get("results_bytes")) != comparable(full.get("results_bytes")):
         lines.append(f"{key}: results.json is not the same bytes from the store as afresh")
     t1, t2 = first.get("timings") or {}, again.get("timings") or {}
-    with open(os.path.join(corpus.entry_dir(name), "expect.json")) as f:
+    with open(os.path.join(corpus_entries.entry_dir(name), "expect.json")) as f:
         new = 2 if "01" in json.load(f)["labs"] else 0  # its run, and its reference run where not cached yet
     if ran(t2) > ran(t1) - t1.get("cases_stored", 0) + new:
         lines.append(f"{key}: the regrade ran {ran(t2)} cases; the first grading ran {ran(t1)} and stored "
@@ -84,7 +84,7 @@ def one_entry(build, key, name, env, changed):
 
 
 def corpus(build, jobs, names, only):
-    names = names or list(corpus.entries())
+    names = names or list(corpus_entries.entries())
     if only:
         names = [n for n in names if (n.startswith("h-") if only == "h-" else not n.startswith("h-"))]
     if not names:
@@ -145,7 +145,7 @@ def make_class(klass):
 
 
 def small_class(build):
-    if not os.path.isdir(os.path.join(ROOT, "solutions")) or not corpus.entries():
+    if not os.path.isdir(os.path.join(ROOT, "solutions")) or not corpus_entries.entries():
         print("bumplab-skip: no solutions/ or corpus here (a student's copy)")
         return 77
     tmp = tempfile.mkdtemp(prefix="bumplab-regrade-class-")

@@ -52,7 +52,7 @@ TEST_CASE("L05.T4 the bump-mapped vase lit with the lab's tangents as with its e
 // The Khronos model lit through its own normal map (the scene's file_normal_map) with the lab's
 // tangents against the same with the tangents the file ships (MikkTSpace's, w = -1 on the mirrored
 // half). Same tolerances as above. Measured with the reference: max 4/255, mean 0.00078, no pixel
-// over 8/255; w reversed (grader/tests/submissions/05-handedness-reversed) 3,292 pixels over
+// over 8/255; w reversed (the corpus entry 05-handedness-reversed) 3,292 pixels over
 // (5.0%, mean 3.2), the UV determinant's sign flipped 3,860 (mean 5.4): the mirrored cells then
 // light from below.
 TEST_CASE("L05.T4 Khronos NormalTangentMirrorTest with its own normal map: lit as with the shipped tangents") {

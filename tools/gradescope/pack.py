@@ -107,7 +107,7 @@ def add(z, name, data, executable=False):
 
 def check_labs(root, labs):
     for lab in labs:
-        if not os.path.isfile(os.path.join(root, "grader", "probes", lab + ".cpp")):
+        if not os.path.isfile(os.path.join(root, "scenes", lab, "probe.cpp")):
             fail(f"lab {lab} has no grader probe (scenes/{lab}/probe.cpp)", "choose labs the grader can grade")
         if not os.path.isdir(os.path.join(root, "solutions", lab)):
             fail(f"solutions/{lab} is missing", "the autograder grades against the reference solutions: pack from the instructors' tree")
