@@ -4,7 +4,7 @@ r"""Mutation testing of the grader: ./bumplab mutants [LAB] [--jobs N] [--sample
 Makes mutants of solutions/NN-topic/ (tools/mutants/operators.py, documented in README.md),
 grades each as a submission of its lab alone (the lab's solution files with the one change,
 build/bin/bumplab_grader grade ... --labs NN --jobs 1, N gradings side by side) and classifies
-it: killed (points lost), survived (full marks), equivalent (tools/mutants/equivalent.json, a
+it: killed (points lost), survived (full marks), equivalent (its lab's scenes/NN-topic/instructor-only/mutants.json, a
 reviewed list), not compiling (a compile error verdict), other (crashed, timed out, grader error).
 The report (docs/mutation.md for the whole campaign) is written atomically.
 
@@ -223,10 +223,25 @@ def all_mutants(folders, quantities):
     return out
 
 
-def load_equivalent():
-    path = os.path.join(HERE, "equivalent.json")
-    with open(path) as f:
-        return json.load(f)["mutants"]
+LAB_DATA = os.path.join("instructor-only", "mutants.json")  # in each lab's scenes/NN-topic/
+
+
+def load_lab_data(folders):
+    """({lab number: quantity rules}, [reviewed equivalent mutants]) from each lab's own
+    scenes/NN-topic/instructor-only/mutants.json; a lab without one has neither. An equivalent
+    mutant's id names its lab by the folder the file is in (a lab made by ./bumplab new-lab
+    keeps its model's ids)."""
+    quantities, equivalent = {}, []
+    for folder in folders:
+        path = os.path.join(ROOT, "scenes", folder, LAB_DATA)
+        if not os.path.isfile(path):
+            continue
+        with open(path) as f:
+            data = json.load(f)
+        quantities[folder[:2]] = data.get("quantities", [])
+        for e in data.get("equivalent", []):
+            equivalent.append(dict(e, id=folder[:2] + e["id"][2:], source=os.path.join("scenes", folder, LAB_DATA)))
+    return quantities, equivalent
 
 
 def match_equivalent(mutants, entries):
@@ -432,10 +447,10 @@ def report(mutants, args, seconds, stale, command):
     add("")
     add("Each mutant is one change to one line of `solutions/` (C++ or GLSL), graded as a submission of its lab "
         "alone. **killed**: it lost points (or failed a 0-point test); **survived**: full marks; **equivalent**: "
-        "listed in `tools/mutants/equivalent.json` with the reason no input can tell it from the solution (not "
+        "listed in its lab's `scenes/NN-topic/instructor-only/mutants.json` with the reason no input can tell it from the solution (not "
         "counted as a survivor); **not compiling**: a compile error verdict (C++ or GLSL); **other**: crashed, "
         "timed out or a grader error. \"Named\": a failing test's output holds a word of the mutated quantity "
-        "(`tools/mutants/quantities.json`), its \"wrong:\" line (the rubric's quantity) and \"where they differ\" "
+        "(`quantities` in the lab's `scenes/NN-topic/instructor-only/mutants.json`), its \"wrong:\" line (the rubric's quantity) and \"where they differ\" "
         "included; \"the cause named\": a \"likely mistake\" line of it does (the lines that claim a cause, and "
         "vary with the mistake); \"located\": a failing test's name starts with the mutated function's task ID; "
         "\"other task's words\": a \"likely mistake\" line holds a word that only another task's quantity has.")
@@ -482,7 +497,7 @@ def report(mutants, args, seconds, stale, command):
     add("")
     add(f"## Survivors ({len(survivors)})")
     add("")
-    add("Each needs a test input that kills it, or an entry in `tools/mutants/equivalent.json` with the reason "
+    add("Each needs a test input that kills it, or an entry in its lab's `scenes/NN-topic/instructor-only/mutants.json` with the reason "
         "no input can.")
     for m in survivors:
         add("")
@@ -506,7 +521,7 @@ def report(mutants, args, seconds, stale, command):
     add("")
     add(f"## Kills whose text has another task's words ({len(wrong)})")
     add("")
-    add("A word here is one that only the other task's quantity has (quantities.json); the text may still name "
+    add("A word here is one that only the other task's quantity has (the lab's mutants.json); the text may still name "
         "the right quantity too (\"named\").")
     add("")
     add("| mutant | task | named | other task: words | mutated line |")
@@ -523,13 +538,13 @@ def report(mutants, args, seconds, stale, command):
         add(f"- `{m['id']}` ({m['task']}): {md_cell(m.get('detail', ''))}")
     eq = [m for m in mutants if m["class"] == "equivalent"]
     add("")
-    add(f"## Equivalent mutants ({len(eq)}, reviewed: tools/mutants/equivalent.json)")
+    add(f"## Equivalent mutants ({len(eq)}, reviewed: each lab's instructor-only/mutants.json)")
     add("")
     for m in eq:
         add(f"- `{m['id']}` `{md_cell(m['mutated'].strip() or '(line deleted)')}`: {m['equivalent']}")
     if stale:
         add("")
-        add(f"## Stale entries of equivalent.json ({len(stale)})")
+        add(f"## Stale entries of the labs' equivalent mutants ({len(stale)})")
         add("")
         add("These name no mutant of the solutions as they are now: review them and update or remove them.")
         add("")
@@ -569,16 +584,14 @@ def main():
     ap.add_argument("--records", help="one record per mutant, JSON (default out/mutants/results.json)")
     ap.add_argument("--list", action="store_true", help="print the mutants and exit")
     ap.add_argument("--report-only", metavar="RECORDS", help="write the report again from a run's records "
-                    "(after editing quantities.json or equivalent.json), grading nothing")
+                    "(after editing a lab's instructor-only/mutants.json), grading nothing")
     args = ap.parse_args()
     args.build = os.path.abspath(args.build)
 
-    with open(os.path.join(HERE, "quantities.json")) as f:
-        quantities = json.load(f)
     folders = [resolve_lab(args.lab)] if args.lab else lab_folders()
+    quantities, equivalent = load_lab_data(folders)
     mutants = all_mutants(folders, quantities)
-    labs = {f[:2] for f in folders}
-    stale = match_equivalent(mutants, [e for e in load_equivalent() if e["id"][:2] in labs])
+    stale = match_equivalent(mutants, equivalent)
     if args.sample:
         mutants = [m for m in mutants if m["hash"] % SAMPLE_EVERY == 0]
     if args.list:
@@ -680,7 +693,7 @@ def finish(args, mutants, stale, quantities, folders, seconds, keep_records=Fals
     print(f"mutants: {len(mutants)} in {seconds:.0f} s: " + ", ".join(f"{v} {k}" for k, v in counts.items())
           + f"; report {rel(out)}, records {rel(raw)}")
     for e in stale:
-        print(f"mutants: stale entry in tools/mutants/equivalent.json: {e['id']} {e['mutated']!r}")
+        print(f"mutants: stale entry in {e['source']}: {e['id']} {e['mutated']!r}")
     if args.sample:
         return check_sample(mutants)
     return 0
@@ -714,7 +727,7 @@ def check_sample(mutants):
             print(f"mutants: tools/mutants/sample-survivors.json names {e['id']}, which is not in the sample: remove it")
     if failures:
         print(f"mutants: {failures} problem(s) with the sample: give the grader an input that kills each survivor, or "
-              "list it in tools/mutants/equivalent.json with the reason no input can")
+              "list it in its lab's scenes/NN-topic/instructor-only/mutants.json with the reason no input can")
         return 1
     return 0
 
