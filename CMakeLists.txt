@@ -145,10 +145,10 @@ include(cmake/StudentKitTest.cmake OPTIONAL)   # ./bumplab student-kit, built an
 # anew); started early, beside the student kit's test.
 if(BUMPLAB_HAVE_SOLUTIONS AND EXISTS ${CMAKE_SOURCE_DIR}/tools/new_lab_test.py)
   find_package(Python3 COMPONENTS Interpreter REQUIRED)
-  add_test(NAME "new lab: ./bumplab new-lab 07 --from 02 in a copy of the tree, picked up everywhere"
+  add_test(NAME "new lab: ./bumplab new-lab NN --from 02 in a copy of the tree, picked up everywhere"
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tools/new_lab_test.py --root ${CMAKE_SOURCE_DIR}
             --work ${CMAKE_BINARY_DIR}/new-lab-test --ccache-dir "${BUMPLAB_CCACHE_DIR}")
-  set_tests_properties("new lab: ./bumplab new-lab 07 --from 02 in a copy of the tree, picked up everywhere"
+  set_tests_properties("new lab: ./bumplab new-lab NN --from 02 in a copy of the tree, picked up everywhere"
     PROPERTIES TIMEOUT 1500 LABELS kit COST 300 SKIP_REGULAR_EXPRESSION "bumplab-skip:")
 endif()
 include(cmake/GradescopeTest.cmake OPTIONAL)   # ./bumplab gradescope, in a fake /autograder

@@ -3,21 +3,22 @@
 
   new_lab_test.py --root SOURCE_DIR --work DIR [--ccache-dir DIR] [--keep]
 
-In a copy of the tree (its git files, or the tree without build outputs) in DIR:
+In a copy of the tree (its git files, or the tree without build outputs) in DIR, with NN the
+number after its last lab's (07 after labs 01 to 06):
 
  1. refusals leave the tree as it was: a name that is not NN-topic, a number a lab has, a --from
     no lab matches;
- 2. ./bumplab new-lab 07-copy-of-bricks --from 02 adds files under labs/07-*, solutions/07-*,
-    scenes/07-* and docs/labs/07-*.md and changes no other file (every file's bytes compared);
+ 2. ./bumplab new-lab NN-copy-of-bricks --from 02 adds files under labs/NN-*, solutions/NN-*,
+    scenes/NN-* and docs/labs/NN-*.md and changes no other file (every file's bytes compared);
  3. ./bumplab build builds it (the main build's ccache and flags where given: only the new lab
-    compiles anew); ctest's lab07 tests are lab02's under the new names, all passing (the stubs
-    fail their own task tests only: "lab07 stubs fail cleanly");
- 4. demo and render: lab 07's pictures, stubs and solution, are lab 02's byte for byte;
- 5. ./bumplab reference writes grader/reference/07-*/; every other lab keeps its files and its
+    compiles anew); ctest's labNN tests are lab02's under the new names, all passing (the stubs
+    fail their own task tests only: "labNN stubs fail cleanly");
+ 4. demo and render: lab NN's pictures, stubs and solution, are lab 02's byte for byte;
+ 5. ./bumplab reference writes grader/reference/NN-*/; every other lab keeps its files and its
     index (their pictures' bytes are this machine's Mesa's, which may not be the shipped data's);
- 6. ./bumplab check 07 gives the stubs lab 02's verdicts, test for test (L02 -> L07);
- 7. ./bumplab grade of solutions/ gives lab 07 full marks, with as many tests as lab 02's rubric;
- 8. ./bumplab docs renders lab 07's handout images (lab 02's, byte for byte); the window
+ 6. ./bumplab check NN gives the stubs lab 02's verdicts, test for test (L02 -> LNN);
+ 7. ./bumplab grade of solutions/ gives lab NN full marks, with as many tests as lab 02's rubric;
+ 8. ./bumplab docs renders lab NN's handout images (lab 02's, byte for byte); the window
     screenshots tool lists the lab;
  9. ./bumplab student-kit: the kit has the lab's stubs, its folder without instructor-only/, its
     rubric cut to lab 02's visible tests, its handout and its self-check data.
@@ -34,7 +35,8 @@ import subprocess
 import sys
 import tempfile
 
-NEW, FROM = "07-copy-of-bricks", "02"
+FROM = "02"
+NN = NEW = None  # the number after the tree's last lab (07 for labs 01 to 06), and its folder
 SKIP = re.compile(r"^(build|build-.*|out|node_modules|\.git|__pycache__)$")
 
 
@@ -95,7 +97,7 @@ def same_bytes(a, b):
 
 
 def renamed(name):
-    return re.sub(r"^L02\.", "L07.", name)
+    return re.sub(r"^L%s\." % FROM, "L%s." % NN, name)
 
 
 def step(text):
@@ -105,7 +107,11 @@ def step(text):
 def test(root, work, env):
     tree = os.path.join(work, "tree")
     step("copying the tree (%d files)" % copy_tree(root, tree))
-    old = next(d for d in sorted(os.listdir(os.path.join(tree, "labs"))) if d.startswith(FROM + "-"))
+    global NN, NEW
+    existing = sorted(d for d in os.listdir(os.path.join(tree, "labs")) if re.match(r"^\d\d-", d))
+    old = next(d for d in existing if d.startswith(FROM + "-"))
+    NN = "%02d" % (int(existing[-1][:2]) + 1)
+    NEW = NN + "-copy-of-bricks"
     before = snapshot(tree)
 
     # 1. Refusals change nothing.
@@ -132,27 +138,27 @@ def test(root, work, env):
     run(["./bumplab", "build"], tree, env, os.path.join(work, "build.log"))
     build = env["BUMPLAB_BUILD_DIR"]
     listed = {}
-    for nn in (FROM, "07"):
+    for nn in (FROM, NN):
         _, out = run(["ctest", "--test-dir", build, "-N", "-R", "^lab%s[ _:]" % nn], tree, env, os.path.join(work, "list.log"))
         listed[nn] = sorted(re.sub(r"lab%s" % nn, "labNN", re.sub(r"L%s\." % nn, "LNN.", l.split(": ", 1)[1]))
                             for l in out.splitlines() if re.match(r"\s*Test\s+#", l))
-    if not listed["07"] or listed["07"] != listed[FROM]:
-        raise Failed("lab07's tests are not lab%s's under new names:\n  %s\n  %s" % (FROM, listed["07"], listed[FROM]))
-    run(["ctest", "--test-dir", build, "-R", "^lab07[ _:]", "-j2", "--output-on-failure"], tree, env, os.path.join(work, "ctest.log"))
-    step("built; its %d tests are lab %s's and pass (the stubs failing their own task tests only)" % (len(listed["07"]), FROM))
+    if not listed[NN] or listed[NN] != listed[FROM]:
+        raise Failed("lab%s's tests are not lab%s's under new names:\n  %s\n  %s" % (NN, FROM, listed[NN], listed[FROM]))
+    run(["ctest", "--test-dir", build, "-R", "^lab%s[ _:]" % NN, "-j2", "--output-on-failure"], tree, env, os.path.join(work, "ctest.log"))
+    step("built; its %d tests are lab %s's and pass (the stubs failing their own task tests only)" % (len(listed[NN]), FROM))
 
     # 4. Demo and render.
     pics = os.path.join(work, "pictures")
-    for nn in (FROM, "07"):
+    for nn in (FROM, NN):
         for tree_kind in ("", "--solution"):
             out = os.path.join(pics, "%s%s.png" % (nn, tree_kind))
             run(["./bumplab", "render", nn, "--out", out] + ([tree_kind] if tree_kind else []), tree, env, os.path.join(work, "render.log"))
-    run(["./bumplab", "demo", "07", "--offscreen", "--out", os.path.join(pics, "demo")], tree, env, os.path.join(work, "demo.log"))
+    run(["./bumplab", "demo", NN, "--offscreen", "--out", os.path.join(pics, "demo")], tree, env, os.path.join(work, "demo.log"))
     demo = [f for f in os.listdir(os.path.join(pics, "demo")) if f.endswith(".png")]
-    if not (same_bytes(os.path.join(pics, FROM + ".png"), os.path.join(pics, "07.png"))
-            and same_bytes(os.path.join(pics, FROM + "--solution.png"), os.path.join(pics, "07--solution.png")) and demo):
-        raise Failed("lab 07's renders are not lab %s's, or the demo wrote none (%s)" % (FROM, demo))
-    step("render and demo: lab 07's pictures are lab %s's, byte for byte" % FROM)
+    if not (same_bytes(os.path.join(pics, FROM + ".png"), os.path.join(pics, NN + ".png"))
+            and same_bytes(os.path.join(pics, FROM + "--solution.png"), os.path.join(pics, NN + "--solution.png")) and demo):
+        raise Failed("lab %s's renders are not lab %s's, or the demo wrote none (%s)" % (NN, FROM, demo))
+    step("render and demo: lab %s's pictures are lab %s's, byte for byte" % (NN, FROM))
 
     # 5. The self-check's data.
     ref_before = {p: h for p, h in snapshot(tree).items() if p.startswith("grader/reference/")}
@@ -167,25 +173,25 @@ def test(root, work, env):
 
     # 6. The self-check: the stubs get lab 02's verdicts.
     verdicts = {}
-    for nn in (FROM, "07"):
+    for nn in (FROM, NN):
         out = os.path.join(work, "check-" + nn)
         run(["./bumplab", "check", nn, "--out", out], tree, env, os.path.join(work, "check.log"))
         with open(os.path.join(out, "results.json")) as f:
             verdicts[nn] = {renamed(t["name"]): (t["score"], t["max_score"], t.get("status")) for t in json.load(f)["tests"]}
-    if not verdicts["07"] or verdicts["07"] != verdicts[FROM] or all(s == m for s, m, _ in verdicts["07"].values()):
-        raise Failed("./bumplab check 07 on the stubs is not lab %s's:\n  %s\n  %s" % (FROM, verdicts["07"], verdicts[FROM]))
-    step("check 07: %d public tests, the stubs' verdicts lab %s's" % (len(verdicts["07"]), FROM))
+    if not verdicts[NN] or verdicts[NN] != verdicts[FROM] or all(s == m for s, m, _ in verdicts[NN].values()):
+        raise Failed("./bumplab check %s on the stubs is not lab %s's:\n  %s\n  %s" % (FROM, verdicts[NN], verdicts[FROM]))
+    step("check %s: %d public tests, the stubs' verdicts lab %s's" % (len(verdicts[NN]), FROM))
 
     # 7. Grading the solutions.
     out = os.path.join(work, "grade")
-    run(["./bumplab", "grade", "solutions", "--out", out, "--labs", "07"], tree, env, os.path.join(work, "grade.log"))
+    run(["./bumplab", "grade", "solutions", "--out", out, "--labs", NN], tree, env, os.path.join(work, "grade.log"))
     with open(os.path.join(out, "results.json")) as f:
         tests = [t for t in json.load(f)["tests"] if t.get("tags") == [NEW]]
     with open(os.path.join(tree, "scenes", old, "rubric.json")) as f:
         rubric = json.load(f)["tests"]
     if len(tests) != len(rubric) or any(t["score"] != t["max_score"] for t in tests):
-        raise Failed("grading solutions/: lab 07 got %s, wanted full marks on %d tests"
-                     % ([(t["name"], t["score"], t["max_score"]) for t in tests], len(rubric)))
+        raise Failed("grading solutions/: lab %s got %s, wanted full marks on %d tests"
+                     % (NN, [(t["name"], t["score"], t["max_score"]) for t in tests], len(rubric)))
     step("grade: the solution gets full marks on all %d tests (%g points)" % (len(tests), sum(t["max_score"] for t in tests)))
 
     # 8. The handout's images and the screenshots tool.
@@ -196,7 +202,7 @@ def test(root, work, env):
     bad = [i for i in listed_images if not os.path.isfile(os.path.join(images, i))
            or not same_bytes(os.path.join(images, i), os.path.join(images, i.replace(NEW, old)))]
     if not listed_images or bad:
-        raise Failed("./bumplab docs: lab 07's images missing or not lab %s's: %s" % (FROM, bad))
+        raise Failed("./bumplab docs: lab %s's images missing or not lab %s's: %s" % (NN, FROM, bad))
     sys.path.insert(0, os.path.join(tree, "tools"))
     import window_screenshots  # noqa: E402
     if NEW not in window_screenshots.labs():
@@ -215,7 +221,7 @@ def test(root, work, env):
     if os.path.exists(os.path.join(kit, "scenes", NEW, "instructor-only")) or os.path.exists(os.path.join(kit, "solutions")):
         problems.append("the kit has scenes/%s/instructor-only/ or solutions/" % NEW)
     if kit_rubric != old_kit_rubric:
-        problems.append("the kit's rubric of lab 07 is not lab %s's: %s / %s" % (FROM, kit_rubric, old_kit_rubric))
+        problems.append("the kit's rubric of lab %s is not lab %s's: %s / %s" % (NN, FROM, kit_rubric, old_kit_rubric))
     if problems:
         raise Failed("the student kit: " + "; ".join(problems))
     step("student-kit: the lab's stubs, folder (no instructor-only/), %d visible tests, handout and data" % len(kit_rubric))
