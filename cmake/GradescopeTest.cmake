@@ -1,3 +1,4 @@
+# instructor-only: the instructors' Gradescope packaging test
 # ./bumplab gradescope, end to end in a fake /autograder (tools/gradescope/test_gradescope.py):
 # the zip for lab 01 is made and unpacked into a temporary folder, its setup.sh builds its own
 # copy of the grader there and primes the reference cache, and its run_autograder grades the

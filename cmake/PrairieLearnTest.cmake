@@ -1,3 +1,4 @@
+# instructor-only: the instructors' PrairieLearn packaging test
 # ./bumplab prairielearn, end to end in a fake /grade tree (tools/prairielearn/test_prairielearn.py):
 # the image's build context and a question per lab are made and checked against PrairieLearn's
 # documented formats, then the questions' entrypoint grades each lab's solutions (full marks)

@@ -1,3 +1,4 @@
+# instructor-only: the developers' sanitizer builds
 # The sanitizer and fuzzing tests (fuzz/, docs/architecture.md). None of them is built by the
 # main build: the first one configures and builds a second, small tree, build/sanitize/
 # (fuzz/CMakeLists.txt: the framework's core and mesh I/O, the labs' solution code, their

@@ -1,3 +1,4 @@
+# instructor-only: the instructors' test of the student kit
 # The student kit (./bumplab student-kit, tools/student-kit/): made into the build folder,
 # grepped for solution code and hidden tests, then built and used as a student would (its
 # ./bumplab test with the stubs must fail on the tasks' tests; with the solutions copied into

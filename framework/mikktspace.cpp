@@ -1,3 +1,4 @@
+// instructor-only: the MikkTSpace generator, instructors' code beside the fast Lengyel one
 // MikkTSpace tangents (mikktspace.hpp): the steps numbered there, in that order. Written from
 // the method's description; floats throughout, as the reference computes, so that the
 // comparison with it (mikktspace_test.cpp) is limited by rounding, not by precision.

@@ -1,3 +1,4 @@
+// instructor-only: the MikkTSpace generator, instructors' code beside the fast Lengyel one
 // MikkTSpace tangents: the method glTF 2.0 names for files without TANGENT and that Blender,
 // Substance and xNormal bake normal maps against, written here from Morten Mikkelsen's thesis
 // ("Simulation of Wrinkled Surfaces Revisited", 2008) and the documented behaviour of his

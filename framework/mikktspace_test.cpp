@@ -1,3 +1,4 @@
+// instructor-only: its test against MikkTSpace's WebAssembly build
 // generate_mikktspace (mikktspace.hpp) against real MikkTSpace: the npm package `mikktspace`
 // (the reference implementation's Rust port, in WebAssembly), run under node by
 // tools/mikktspace-peer/peer.js on the same unindexed corners. On the Khronos tangent models

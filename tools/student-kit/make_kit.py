@@ -21,6 +21,11 @@ self-check (./bumplab check), and nothing of what grades them:
        tools/, bench/, fuzz/ and every other top-level entry not named above, and build
        outputs (build/, build-*/, out/, node_modules/, .git/).
 
+What stays out is named folders and two rules, never a list of files: a folder named
+instructor-only/ anywhere (each lab's scenes/NN-topic/instructor-only/), and a file whose first
+line is a comment starting "instructor-only:" (the cmake test hooks, the MikkTSpace generator),
+whose reason the kit's report prints.
+
 The kit is written into DIR.tmp-XXXX and renamed to DIR when complete; an existing non-empty
 DIR is refused unless --force (then it is replaced). Before the rename the kit is scanned for
 solution code (leaks.py): a kit holding a solution line that known-overlaps.json does not
@@ -43,17 +48,26 @@ import leaks  # noqa: E402
 TOP_FILES = [".clang-format", ".editorconfig", ".gitignore", "CMakeLists.txt", "CMakePresets.json", "README.md",
              "vcpkg.json", "bumplab"]  # bumplab last: build_kit copies it first, the others after
 TOP_DIRS = ["cmake", "docs", "framework", "grader", "labs", "scenes"]
-# Inside those, what stays out (repo paths; a folder excludes all below it).
+# Inside those, the folders that stay out (a folder excludes all below it). Single files stay
+# out by the rule below (MARKED), never by a list here.
 EXCLUDED = {
-    "cmake/StudentKitTest.cmake": "the instructors' test of this kit",
-    "cmake/GradescopeTest.cmake": "the instructors' Gradescope packaging test",
-    "cmake/PrairieLearnTest.cmake": "the instructors' PrairieLearn packaging test",
-    "cmake/Sanitizers.cmake": "the developers' sanitizer builds",
     "grader/tests": "the corpus's attacks and the grader's test drivers",
-    "framework/mikktspace.hpp": "the MikkTSpace generator: instructors' code beside the fast Lengyel one",
-    "framework/mikktspace.cpp": "the MikkTSpace generator: instructors' code beside the fast Lengyel one",
-    "framework/mikktspace_test.cpp": "its test against MikkTSpace's WebAssembly build",
 }
+# A file whose first line is a comment that starts "instructor-only:" (after // or #) is the
+# instructors' alone, wherever it is; the rest of that line says why (the cmake test hooks, the
+# MikkTSpace generator).
+MARKED = re.compile(r"^\s*(?://|#)\s*instructor-only:\s*(.*?)\s*$")
+
+
+def marked(root, path):
+    """The reason a file is marked instructor-only, or None."""
+    try:
+        with open(os.path.join(root, path), "rb") as f:
+            first = f.readline(400).decode("utf-8", "replace")
+    except OSError:
+        return None
+    m = MARKED.match(first)
+    return m.group(1) if m else None
 # docs/ holds the instructors' and developers' pages too: the kit takes only these.
 DOCS_INCLUDED = ["docs/labs", "docs/images", "docs/architecture.md", "docs/conventions.md",
                  "docs/reading-the-report.md", "docs/platforms.md"]
@@ -112,7 +126,7 @@ def under(path, folders):
 
 # Inside each lab's own folder (scenes/NN-topic/), what is the instructors' alone: the rule, not
 # a list, so a new lab's folder needs no entry here.
-INSTRUCTOR_ONLY = re.compile(r"^(scenes/[^/]+/instructor-only)(/|$)")
+INSTRUCTOR_ONLY = re.compile(r"^(.*/)?instructor-only(/|$)")
 INSTRUCTOR_ONLY_WHY = ("each lab's corpus entries (solution code with one change each), its handout images' "
                        "list (rendered from solutions/) and the lists the instructors' checks read")
 
@@ -121,7 +135,7 @@ def excluded(path):
     """(the excluded path, why), or None for a path of the kit."""
     m = INSTRUCTOR_ONLY.match(path)
     if m:
-        return "scenes/*/instructor-only/", INSTRUCTOR_ONLY_WHY
+        return m.group(0).rstrip("/") + "/", INSTRUCTOR_ONLY_WHY
     for e in EXCLUDED:
         if under(path, [e]):
             return e, EXCLUDED[e]
@@ -262,6 +276,9 @@ def build_kit(root, kit):
             if path.startswith("grader/reference/") or RUBRIC.match(path):
                 continue
             e = excluded(path)
+            why = None if e else marked(root, path)
+            if why:
+                e = (path, why)
             if e:
                 if e[0] not in reasons_used:
                     reasons_used.add(e[0])

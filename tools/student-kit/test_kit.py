@@ -44,7 +44,7 @@ import leaks  # noqa: E402
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(HERE)), "grader", "tests"))
 import run_corpus  # noqa: E402  the corpus's entries, patches applied
 import corpus  # noqa: E402
-from make_kit import EXCLUDED, reference_index  # noqa: E402
+from make_kit import EXCLUDED, marked, reference_index  # noqa: E402
 
 START = time.monotonic()
 
@@ -110,6 +110,20 @@ def check_contents(root, kit):
     for rel in EXCLUDED:
         if os.path.exists(os.path.join(kit, rel)):
             problems.append("the kit has %s, which make_kit.py leaves out (%s)" % (rel, EXCLUDED[rel]))
+    # Every file the tree marks instructor-only (its first line), wherever it is.
+    marked_files = 0
+    for top in sorted(os.listdir(root)):
+        if top in ("build", "out", ".git", "node_modules") or top.startswith("build-"):
+            continue
+        for p in files_of(os.path.join(root, top)) if os.path.isdir(os.path.join(root, top)) else [os.path.join(root, top)]:
+            rel = os.path.relpath(p, root)
+            if "node_modules" in rel.split(os.sep) or not marked(root, rel):
+                continue
+            marked_files += 1
+            if os.path.exists(os.path.join(kit, rel)):
+                problems.append("the kit has %s, marked instructor-only (%s)" % (rel, marked(root, rel)))
+    if marked_files < 7:
+        problems.append("only %d files of the tree are marked instructor-only: is the marker gone?" % marked_files)
     for rel in ("framework/mikktspace.cpp", "framework/tangents.cpp", "tangents/tangents.cpp"):
         if os.path.exists(os.path.join(kit, rel)):
             problems.append("the kit has %s" % rel)
