@@ -194,7 +194,7 @@ int grade_and_report(Work& w, Options& opt, bool check, std::ostream& log = std:
     }
     // Every rubric first: a broken one stops grading before anything is compiled.
     for (const auto& lab : w.cfg.labs)
-        if (selected(opt, lab)) load_rubric(w.cfg, lab);
+        if (selected(opt, lab)) load_rubric(lab);
     fs::create_directories(opt.out);
     // An earlier run's reports must not outlive a run that fails (a full disk).
     for (const char* stale : {"results.json", "report.html"}) fs::remove(fs::path(opt.out) / stale);
@@ -379,7 +379,16 @@ int main(int argc, char** argv) {
             std::cout << sandbox->note() << "\n";
             return sandbox->kind() == "bubblewrap" ? 0 : 1;
         }
-        if (c.command == "reference") return opt.out.empty() ? usage() : make_reference(w, opt.out);
+        if (c.command == "reference") {
+            if (opt.out.empty()) return usage();
+            try {
+                return make_reference(w, opt.out);
+            } catch (const std::exception& e) {
+                Options no_results = opt;  // --out is the data's folder: no results.json goes there
+                no_results.out.clear();
+                return failed(e, no_results);
+            }
+        }
         if (c.command == "store") return store_command(cfg, settings, c.positional);
         if (c.command == "grade-stored") return grade_stored(cfg, settings, *sandbox, w, c);
         if (c.command == "grade") {

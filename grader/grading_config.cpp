@@ -55,13 +55,13 @@ std::string native_path(const std::string& utf8) {
 // Every path of the configuration so (native_path).
 void native_paths(Config& c) {
     for (std::string* p : {&c.source_dir, &c.build_dir, &c.cxx, &c.core_lib, &c.solution_lib_dir, &c.student_lib_dir,
-                           &c.rubric_dir, &c.pch})
+                           &c.pch})
         if (!p->empty()) *p = native_path(*p);
     for (auto& d : c.include_dirs) d = native_path(d);
     for (auto& l : c.core_link)
         if (l.rfind("-", 0) != 0) l = native_path(l);
     for (auto& lab : c.labs)
-        for (std::string* p : {&lab.scene_dir, &lab.probe, &lab.probe_lib, &lab.code_import})
+        for (std::string* p : {&lab.scene_dir, &lab.probe, &lab.probe_lib, &lab.code_import, &lab.rubric})
             if (!p->empty()) *p = native_path(*p);
 }
 #else
@@ -79,13 +79,13 @@ Config load_config(const std::string& path) {
     c.link_flags = j.value("link_flags", std::vector<std::string>{});
     c.pch = j.value("pch", "");
     if (!c.pch.empty() && !fs::exists(c.pch + ".gch")) c.pch.clear();
-    c.student_lib_dir = j.at("student_lib_dir"), c.rubric_dir = j.at("rubric_dir");
+    c.student_lib_dir = j.at("student_lib_dir");
     c.include_dirs = j.at("include_dirs").get<std::vector<std::string>>();
     c.system_include_flags = j.value("system_include_flags", std::vector<std::string>{});
     for (const auto& l : j.at("labs")) {
         LabInfo lab;
         lab.folder = l.at("folder"), lab.id = l.at("id"), lab.scene_dir = l.at("scene_dir"), lab.probe = l.at("probe");
-        lab.probe_lib = l.at("probe_lib");
+        lab.probe_lib = l.at("probe_lib"), lab.rubric = l.at("rubric");
         lab.files = l.at("files").get<std::vector<std::string>>();
         lab.uses = l.value("uses", std::vector<std::string>{});
         lab.code_import = l.value("code_import", "");
@@ -281,8 +281,8 @@ std::vector<RubricTest> rubric_from(const LabInfo& lab, const fs::path& path, co
 
 }  // namespace
 
-std::vector<RubricTest> load_rubric(const Config& cfg, const LabInfo& lab) {
-    const fs::path path = fs::path(cfg.rubric_dir) / (lab.folder + ".json");
+std::vector<RubricTest> load_rubric(const LabInfo& lab) {
+    const fs::path path = lab.rubric;
     if (!fs::exists(path)) return {};
     std::ifstream in(path, std::ios::binary);
     std::ostringstream bytes;
