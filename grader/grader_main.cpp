@@ -168,6 +168,19 @@ void prepare_grade(Work& w, Options& opt, const std::string& given) {
                              "give the submission's folder (holding labs/ or the lab folders), or a .zip / .tar.gz of it");
 }
 
+// A path as the student knows it: on Windows its long name (the grader's paths may be short
+// names: native_path), with the system's separators; elsewhere as it is.
+std::string long_path(const fs::path& p) {
+#ifdef _WIN32
+    std::wstring full(32768, L'\0');
+    const DWORD n = GetLongPathNameW(p.c_str(), full.data(), DWORD(full.size()));
+    if (n > 0 && n < full.size()) return bumplab::utf8_from_path(fs::path(full.substr(0, n)).make_preferred());
+    return bumplab::utf8_from_path(fs::path(p).make_preferred());
+#else
+    return p.string();
+#endif
+}
+
 // The reports of a grading in `out`, and its summary said on `say`. results.json last: it is
 // what Gradescope and grade-batch read, so it exists only when the report beside it was
 // written in full.
@@ -175,7 +188,7 @@ void write_reports(const grader::Report& report, const fs::path& out, std::ostre
     write_text(out / "report.html", grader::report_html(report, out.string()));
     write_text(out / "results.json", grader::results_json(report));
     say << grader::summary_text(report);
-    say << "report: " << (out / "report.html").string() << "\n";
+    say << "report: " << long_path(out / "report.html") << "\n";
 }
 
 // grade-stored's word for a submission that needs a compile or a probe run (struct Work), or
@@ -332,6 +345,7 @@ int store_command(const Config& cfg, const Settings& settings, const std::vector
 }  // namespace
 
 int main(int argc, char** argv) {
+    bumplab::init_console();  // Windows: the messages' UTF-8 (file names) shown as such
     CommandLine c;
     Settings settings;
     try {
