@@ -67,6 +67,10 @@ def renamer(src, dst):
         (re.compile(r"(?<![A-Za-z0-9])((?:lib)?(?:lab|LAB|Lab))%s(?![0-9])" % s), r"\g<1>%s" % d),
         (re.compile(r"(?<![A-Za-z0-9_])L%s\.T(?=[0-9])" % s), "L%s.T" % d),
         (re.compile(r"(?<![A-Za-z0-9_])([Ll]ab) %s(?![0-9])" % s), r"\g<1> %s" % d),
+        # ./bumplab demo 02, check 02, render 02 ...: the lab's number as a command's argument
+        (re.compile(r"(\./bumplab [a-z-]+ )%s(?![0-9])" % s), r"\g<1>%s" % d),
+        # a reviewed equivalent mutant's id (instructor-only/mutants.json): "02/bricks.cpp:15:AOR:1"
+        (re.compile(r'("id": ")%s/' % s), r"\g<1>%s/" % d),
     ]
 
     def rename(text):
@@ -102,6 +106,14 @@ def copy_renamed(src_dir, dst_dir, rename, skip=()):
             shutil.copymode(src, dst)
             count += 1
     return count
+
+
+def systems_section(root, page, nn):
+    """The handout with its "On your system" section as docs/systems.md gives it for lab nn
+    (tools/handout_systems.py, which ctest's "handouts" check holds every handout to)."""
+    sys.path.insert(0, os.path.join(root, "tools"))
+    import handout_systems
+    return handout_systems.updated(page, handout_systems.expected(handout_systems.source_block(root), nn)) or page
 
 
 def check_new(root, name):
@@ -141,6 +153,7 @@ def make_lab(root, new, src):
             counts[d] = copy_renamed(os.path.join(root, s), tmp, rename, skip)
         with open(os.path.join(root, handout), encoding="utf-8") as f:
             page = rename(f.read())
+        page = systems_section(root, page, new[:2])
         page_dst = os.path.join(root, "docs", "labs", new + ".md")
         tmp_page = page_dst + ".tmp"
         with open(tmp_page, "w", encoding="utf-8") as f:

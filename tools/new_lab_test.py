@@ -63,8 +63,8 @@ def copy_tree(root, dst):
         names = [n for n in names if n and os.path.isfile(os.path.join(root, n))]
     except (OSError, subprocess.CalledProcessError):
         names = []
-        for folder, dirs, files in os.walk(root):
-            dirs[:] = [d for d in dirs if not SKIP.match(d)]
+        for folder, dirs, files in os.walk(root):  # build outputs at the top; caches anywhere
+            dirs[:] = [d for d in dirs if not (SKIP.match(d) and (folder == root or d in ("__pycache__", "node_modules")))]
             names += [os.path.relpath(os.path.join(folder, n), root) for n in files]
     for n in names:
         os.makedirs(os.path.dirname(os.path.join(dst, n)), exist_ok=True)

@@ -56,10 +56,10 @@ def main():
     total = sum(os.path.getsize(p) for p in shipped.values())
     if total > MAX_BYTES:
         problems.append("grader/reference/ holds %d bytes, more than %d" % (total, MAX_BYTES))
-    by_hash = {}
+    by_hash = {}  # within a lab: two labs may ask the same (a lab made by new-lab, before it changes)
     for rel, p in sorted(shipped.items()):
         with open(p, "rb") as f:
-            by_hash.setdefault(hashlib.sha256(f.read()).hexdigest(), []).append(rel)
+            by_hash.setdefault((rel.split(os.sep)[0], hashlib.sha256(f.read()).hexdigest()), []).append(rel)
     for same in by_hash.values():
         if len(same) > 1:
             problems.append("files with the same bytes: " + ", ".join(same))

@@ -153,13 +153,15 @@ def small_class(build):
         klass, store = os.path.join(tmp, "class"), os.path.join(tmp, "store")
         twins = make_class(klass)
         config = os.path.join(build, "grader", "config.json")
+        with open(config) as f:
+            labs = len(json.load(f)["labs"])  # a whole tree's submission: one compile per lab
         batch(build, config, klass, os.path.join(tmp, "first"), store)
         for twin, first in twins.items():
             t = student_file(os.path.join(tmp, "first"), twin, "timings.json")
-            if ran(t) or t.get("compiles_reused") != 6:
+            if ran(t) or t.get("compiles_reused") != labs:
                 fail(f"{twin}, the same bytes as {first}, was run again: {ran(t)} probe cases, "
-                     f"{t.get('compiles_reused')} of 6 compiles from the store")
-            print(f"{twin}: run once (its 6 compiles, {t.get('labs_reused')} labs judged and {t.get('cases_reused')} "
+                     f"{t.get('compiles_reused')} of {labs} compiles from the store")
+            print(f"{twin}: run once (its {labs} compiles, {t.get('labs_reused')} labs judged and {t.get('cases_reused')} "
                   f"more cases from {first}'s)")
         changed = changed_config(build, tmp)
         batch(build, changed, klass, os.path.join(tmp, "first"), store, "--regrade")
