@@ -179,8 +179,8 @@ def test(root, work, env):
         with open(os.path.join(out, "results.json")) as f:
             verdicts[nn] = {renamed(t["name"]): (t["score"], t["max_score"], t.get("status")) for t in json.load(f)["tests"]}
     if not verdicts[NN] or verdicts[NN] != verdicts[FROM] or all(s == m for s, m, _ in verdicts[NN].values()):
-        raise Failed("./bumplab check %s on the stubs is not lab %s's:\n  %s\n  %s" % (FROM, verdicts[NN], verdicts[FROM]))
-    step("check %s: %d public tests, the stubs' verdicts lab %s's" % (len(verdicts[NN]), FROM))
+        raise Failed("./bumplab check %s on the stubs is not lab %s's:\n  %s\n  %s" % (NN, FROM, verdicts[NN], verdicts[FROM]))
+    step("check %s: %d public tests, the stubs' verdicts lab %s's" % (NN, len(verdicts[NN]), FROM))
 
     # 7. Grading the solutions.
     out = os.path.join(work, "grade")
