@@ -63,8 +63,8 @@ def copy_tree(root, dst):
         names = [n for n in names if n and os.path.isfile(os.path.join(root, n))]
     except (OSError, subprocess.CalledProcessError):
         names = []
-        for folder, dirs, files in os.walk(root):
-            dirs[:] = [d for d in dirs if not SKIP.match(d)]
+        for folder, dirs, files in os.walk(root):  # build outputs at the top; caches anywhere
+            dirs[:] = [d for d in dirs if not (SKIP.match(d) and (folder == root or d in ("__pycache__", "node_modules")))]
             names += [os.path.relpath(os.path.join(folder, n), root) for n in files]
     for n in names:
         os.makedirs(os.path.dirname(os.path.join(dst, n)), exist_ok=True)
@@ -179,8 +179,8 @@ def test(root, work, env):
         with open(os.path.join(out, "results.json")) as f:
             verdicts[nn] = {renamed(t["name"]): (t["score"], t["max_score"], t.get("status")) for t in json.load(f)["tests"]}
     if not verdicts[NN] or verdicts[NN] != verdicts[FROM] or all(s == m for s, m, _ in verdicts[NN].values()):
-        raise Failed("./bumplab check %s on the stubs is not lab %s's:\n  %s\n  %s" % (FROM, verdicts[NN], verdicts[FROM]))
-    step("check %s: %d public tests, the stubs' verdicts lab %s's" % (len(verdicts[NN]), FROM))
+        raise Failed("./bumplab check %s on the stubs is not lab %s's:\n  %s\n  %s" % (NN, FROM, verdicts[NN], verdicts[FROM]))
+    step("check %s: %d public tests, the stubs' verdicts lab %s's" % (NN, len(verdicts[NN]), FROM))
 
     # 7. Grading the solutions.
     out = os.path.join(work, "grade")
