@@ -96,12 +96,27 @@ fs::path make_scratch(isolation::Sandbox& sandbox, const Config& cfg, const Comm
     std::vector<std::string> said;
     const fs::path temp = sandbox.scratch_place(fs::temp_directory_path(), trees, said);
     say(said);
+#ifdef _WIN32
+    // (no mkdtemp: a name of the process's id and a count, made if it was not there)
+    fs::path made;
+    std::error_code ec;
+    for (int k = 0; k < 1000 && made.empty(); ++k) {
+        const fs::path p = temp / ("bumplab-grade-" + std::to_string(bumplab::process_id()) + "-" + std::to_string(k));
+        if (fs::create_directory(p, ec)) made = p;
+    }
+    if (made.empty())
+        throw bumplab::Error("no scratch folder in the temporary folder: " + ec.message(),
+                             "make room in " + bumplab::utf8_from_path(fs::temp_directory_path()) + " (or set TEMP)");
+    sandbox.scratch_made(made);
+    return made;
+#else
     std::string tmpl = (temp / "bumplab-grade-XXXXXX").string();
     if (!mkdtemp(tmpl.data()))
         throw bumplab::Error(std::string("no scratch folder in the temporary folder: ") + std::strerror(errno),
                              "make room in " + fs::temp_directory_path().string() + " (or set TMPDIR)");
     sandbox.scratch_made(tmpl);
     return tmpl;
+#endif
 }
 
 // An archive, unpacked safely (grader/unpack.py) in a sandbox of its own, which sees the
@@ -153,6 +168,19 @@ void prepare_grade(Work& w, Options& opt, const std::string& given) {
                              "give the submission's folder (holding labs/ or the lab folders), or a .zip / .tar.gz of it");
 }
 
+// A path as the student knows it: on Windows its long name (the grader's paths may be short
+// names: native_path), with the system's separators; elsewhere as it is.
+std::string long_path(const fs::path& p) {
+#ifdef _WIN32
+    std::wstring full(32768, L'\0');
+    const DWORD n = GetLongPathNameW(p.c_str(), full.data(), DWORD(full.size()));
+    if (n > 0 && n < full.size()) return bumplab::utf8_from_path(fs::path(full.substr(0, n)).make_preferred());
+    return bumplab::utf8_from_path(fs::path(p).make_preferred());
+#else
+    return p.string();
+#endif
+}
+
 // The reports of a grading in `out`, and its summary said on `say`. results.json last: it is
 // what Gradescope and grade-batch read, so it exists only when the report beside it was
 // written in full.
@@ -160,7 +188,7 @@ void write_reports(const grader::Report& report, const fs::path& out, std::ostre
     write_text(out / "report.html", grader::report_html(report, out.string()));
     write_text(out / "results.json", grader::results_json(report));
     say << grader::summary_text(report);
-    say << "report: " << (out / "report.html").string() << "\n";
+    say << "report: " << long_path(out / "report.html") << "\n";
 }
 
 // grade-stored's word for a submission that needs a compile or a probe run (struct Work), or
@@ -317,6 +345,7 @@ int store_command(const Config& cfg, const Settings& settings, const std::vector
 }  // namespace
 
 int main(int argc, char** argv) {
+    bumplab::init_console();  // Windows: the messages' UTF-8 (file names) shown as such
     CommandLine c;
     Settings settings;
     try {
@@ -334,7 +363,11 @@ int main(int argc, char** argv) {
     if (c.command == "grade") {
         if (c.positional.empty() && !settings.grade_submission.empty()) c.positional.push_back(settings.grade_submission);
         if (opt.out.empty() && !settings.grade_out.empty()) opt.out = settings.grade_out;
+        if (!c.positional.empty()) c.positional[0] = native_path(c.positional[0]);
     }
+    // (On Windows a path with a non-ASCII letter by its short name: grading_config.cpp.)
+    for (std::string* p : {&opt.config, &opt.out, &opt.shipped_reference})
+        if (!p->empty()) *p = native_path(*p);
     if (c.command == "rubric-keys") {
         std::cout << grader::rubric_schema::markdown();
         return 0;

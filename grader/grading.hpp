@@ -76,10 +76,28 @@ using isolation::View;
 void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& body);
 
 struct LabInfo {
-    std::string folder, id, scene_dir, probe, probe_lib;  // probe_lib: liblabNN_probe.so
+    std::string folder, id, scene_dir, probe, probe_lib;  // probe_lib: liblabNN_probe.so (.dll)
     std::string rubric;  // scenes/NN-topic/rubric.json, or a copy a test grades with
     std::vector<std::string> files, uses;
+    std::string code_import;  // Windows: the stubs' liblabNN_code.dll.a, which a lab using this one links
 };
+
+// A lab's compiled code as its probe's loader looks for it (cmake/AddLab.cmake builds the
+// stubs' and the reference's, the grader a submission's), and the programs' file names:
+// liblabNN_code.so on Linux; liblabNN_code.dll and NAME.exe on Windows.
+#ifdef _WIN32
+inline std::string code_library(const std::string& id) { return "liblab" + id + "_code.dll"; }
+inline const std::string kProgramSuffix = ".exe";
+#else
+inline std::string code_library(const std::string& id) { return "liblab" + id + "_code.so"; }
+inline const std::string kProgramSuffix = "";
+#endif
+
+// `dir` closed to other users (`mode` 0700, or 0711: passable, not listable): chmod on POSIX,
+// false where it failed; on Windows nothing (folders have ACLs; there the grader's children
+// are the direct sandbox's, which run as the grader's user anyway), true.
+bool private_folder(const fs::path& dir, int mode);
+
 
 struct Config {
     std::string source_dir, build_dir, cxx, core_lib, solution_lib_dir, student_lib_dir;
@@ -87,10 +105,20 @@ struct Config {
     std::vector<std::string> link_flags;  // the linker to use (-fuse-ld=gold where it works)
     std::string pch;  // grader/student_pch.hpp as built, with its .gch beside it (empty: none)
     std::vector<std::string> include_dirs;
+    std::vector<std::string> system_include_flags;  // -isystem GLM's folder, where the compiler does not look itself
     std::vector<LabInfo> labs;
 };
 
 Config load_config(const std::string& path);
+// What a compile's and a probe's environment add to the fixed one (isolation.hpp,
+// child_environment): on Windows PATH with the compiler's folder first, where MSYS2 keeps the
+// DLLs that its g++'s programs (cc1plus.exe: libgmp, libisl...) and a build's programs
+// (libstdc++, glfw3.dll) load; elsewhere nothing.
+std::vector<std::string> windows_path(const Config& cfg);
+// A path given to the grader (UTF-8) as its strings hold paths: itself on POSIX; on Windows
+// a path with a non-ASCII letter by its short name where the file system has one
+// (grading_config.cpp says why).
+std::string native_path(const std::string& utf8);
 
 // What the grader's environment says, read once (read_settings, grading_config.cpp) into the
 // options of a run; nothing else of the grader reads an environment variable.

@@ -17,6 +17,57 @@ void parallel_for(std::size_t n, int threads, const std::function<void(std::size
         bumplab::Chunks::single);
 }
 
+#ifdef _WIN32
+// A UTF-8 path of the configuration as the grader's strings hold paths on Windows. The grader
+// passes paths around as std::string, and MinGW's libstdc++ makes a std::filesystem::path of a
+// narrow string byte by byte, not as UTF-8 (framework/platform.hpp): a folder named
+// "Kit für Studierende" would be another folder to it. So a path with a non-ASCII letter is
+// given by its short (8.3) name, which is ASCII and names the same file, up to its last
+// non-ASCII component (which must exist; the rest, an output folder not made yet among them,
+// is appended as it is). Where the file system keeps no short names the path stays as it was,
+// and a file beyond it fails to open, named.
+std::string native_path(const std::string& utf8) {
+    auto ascii = [](const std::string& t) {
+        return std::all_of(t.begin(), t.end(), [](char c) { return (unsigned char)c < 0x80; });
+    };
+    if (ascii(utf8)) return utf8;
+    // The path up to its last component with a non-ASCII letter by its short name; the rest as
+    // it is (a file's own name kept: the probe's library is looked for by it).
+    fs::path head, rest;
+    bool in_rest = false;
+    const fs::path full = fs::absolute(bumplab::path_from_utf8(utf8));
+    std::vector<fs::path> parts(full.begin(), full.end());
+    std::size_t last = 0;
+    for (std::size_t k = 0; k < parts.size(); ++k)
+        if (!ascii(bumplab::utf8_from_path(parts[k]))) last = k;
+    for (std::size_t k = 0; k < parts.size(); ++k) {
+        in_rest = in_rest || k > last;
+        (in_rest ? rest : head) /= parts[k];
+    }
+    std::wstring shorter(32768, L'\0');
+    const DWORD n = GetShortPathNameW(head.c_str(), shorter.data(), DWORD(shorter.size()));
+    if (n == 0 || n >= shorter.size()) return utf8;  // not there, or no short names here
+    shorter.resize(n);
+    const std::string made = bumplab::utf8_from_path(rest.empty() ? fs::path(shorter) : fs::path(shorter) / rest);
+    return ascii(made) ? made : utf8;
+}
+
+// Every path of the configuration so (native_path).
+void native_paths(Config& c) {
+    for (std::string* p : {&c.source_dir, &c.build_dir, &c.cxx, &c.core_lib, &c.solution_lib_dir, &c.student_lib_dir,
+                           &c.pch})
+        if (!p->empty()) *p = native_path(*p);
+    for (auto& d : c.include_dirs) d = native_path(d);
+    for (auto& l : c.core_link)
+        if (l.rfind("-", 0) != 0) l = native_path(l);
+    for (auto& lab : c.labs)
+        for (std::string* p : {&lab.scene_dir, &lab.probe, &lab.probe_lib, &lab.code_import, &lab.rubric})
+            if (!p->empty()) *p = native_path(*p);
+}
+#else
+std::string native_path(const std::string& path) { return path; }
+#endif
+
 Config load_config(const std::string& path) {
     std::ifstream in(path);
     if (!in) throw bumplab::Error(path + ": cannot open the grader's configuration", "build first: ./bumplab build");
@@ -30,14 +81,20 @@ Config load_config(const std::string& path) {
     if (!c.pch.empty() && !fs::exists(c.pch + ".gch")) c.pch.clear();
     c.student_lib_dir = j.at("student_lib_dir");
     c.include_dirs = j.at("include_dirs").get<std::vector<std::string>>();
+    c.system_include_flags = j.value("system_include_flags", std::vector<std::string>{});
     for (const auto& l : j.at("labs")) {
         LabInfo lab;
         lab.folder = l.at("folder"), lab.id = l.at("id"), lab.scene_dir = l.at("scene_dir"), lab.probe = l.at("probe");
         lab.probe_lib = l.at("probe_lib"), lab.rubric = l.at("rubric");
         lab.files = l.at("files").get<std::vector<std::string>>();
         lab.uses = l.value("uses", std::vector<std::string>{});
+        lab.code_import = l.value("code_import", "");
         c.labs.push_back(lab);
     }
+#ifdef _WIN32
+    native_paths(c);
+    if (!c.pch.empty() && !fs::exists(c.pch + ".gch")) c.pch.clear();
+#endif
     return c;
 }
 
@@ -50,6 +107,39 @@ std::string read_file(const fs::path& p) {
 
 void write_text(const fs::path& p, const std::string& text) { bumplab::write_file_atomic(p.string(), text.data(), text.size()); }
 
+bool private_folder(const fs::path& dir, int mode) {
+#ifdef _WIN32
+    (void)dir, (void)mode;
+    return true;
+#else
+    return ::chmod(dir.c_str(), mode_t(mode)) == 0;
+#endif
+}
+
+std::vector<std::string> windows_path(const Config& cfg) {
+#ifdef _WIN32
+    const char* root = std::getenv("SystemRoot");
+    const std::string system_root = root ? root : "C:\\Windows";
+    const fs::path compiler = bumplab::path_from_utf8(cfg.cxx).parent_path().make_preferred();
+    return {"PATH=" + bumplab::utf8_from_path(compiler) + ";" + system_root + "\\System32;" + system_root};
+#else
+    (void)cfg;
+    return {};
+#endif
+}
+
+#ifdef _WIN32
+// Windows has no inodes to run out of: the free bytes alone (GetDiskFreeSpaceEx, through
+// std::filesystem::space).
+std::string disk_full(const fs::path& dir) {
+    std::error_code ec;
+    const fs::space_info sp = fs::space(dir, ec);
+    if (ec) return "";
+    const unsigned long long free_bytes = sp.available;
+    if (free_bytes < (1ull << 20)) return "the disk holding " + bumplab::utf8_from_path(dir) + " is full (" + std::to_string(free_bytes) + " bytes free)";
+    return "";
+}
+#else
 std::string disk_full(const fs::path& dir) {
     struct statvfs st {};
     if (::statvfs(dir.c_str(), &st) != 0) return "";
@@ -58,6 +148,7 @@ std::string disk_full(const fs::path& dir) {
     if (st.f_files > 0 && st.f_favail == 0) return "the disk holding " + dir.string() + " has no free inodes";
     return "";
 }
+#endif
 
 std::uint64_t fnv(const std::string& s, std::uint64_t h) {
     for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
