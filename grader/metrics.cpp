@@ -530,7 +530,7 @@ Comparison compare(const nlohmann::json& spec, const Output& st, const Output& r
     // A mesh is several outputs of one run: "output" names one of them, the others come by name.
     if (metric == "mesh") return compare_mesh(spec, context);
     if (st.type != ref.type)
-        return Comparison{0, false, {}, {"the output has type " + st.type + ", expected " + ref.type}, {}, -1};
+        return Comparison{0, false, {}, {"the output has type " + st.type + ", expected " + ref.type}, {}, -1, false, false, {}};
     if (metric == "image") return compare_image(spec, st, ref);
     if (metric == "texels") return compare_texels(spec, st, ref);
     if (st.count != ref.count || st.components != ref.components) {
@@ -542,7 +542,7 @@ Comparison compare(const nlohmann::json& spec, const Output& st, const Output& r
     if (metric == "vectors") return compare_vectors(spec, st, ref, groups);
     if (metric == "scalars") return compare_scalars(spec, st, ref);
     if (metric == "tangents") return compare_tangents(spec, st, ref, groups, context);
-    return Comparison{0, false, {}, {"rubric error: unknown metric '" + metric + "'"}, {}, -1};
+    return Comparison{0, false, {}, {"rubric error: unknown metric '" + metric + "'"}, {}, -1, false, false, {}};
 }
 
 std::set<std::string> reference_outputs_read(const nlohmann::json& spec) {
