@@ -144,10 +144,23 @@ list(TRANSFORM student_system_includes PREPEND "-isystem" OUTPUT_VARIABLE studen
 list(TRANSFORM student_isystem PREPEND "\"" OUTPUT_VARIABLE student_isystem_json)
 list(TRANSFORM student_isystem_json APPEND "\"")
 list(JOIN student_isystem_json ", " student_isystem_json)
+# The C++ standard library the build chose (-stdlib=libc++ with clang: macOS's, and
+# tools/macos-profile-check's): a lab's code must be compiled against the probe's library, so
+# the precompiled header and every compile of a submission get the flag too (cxx_flags).
+separate_arguments(build_cxx_flags UNIX_COMMAND "${CMAKE_CXX_FLAGS}")
+set(student_stdlib "")
+foreach(flag ${build_cxx_flags})
+  if(flag MATCHES "^-stdlib=")
+    list(APPEND student_stdlib ${flag})
+  endif()
+endforeach()
+list(TRANSFORM student_stdlib PREPEND "\"" OUTPUT_VARIABLE student_stdlib_json)
+list(TRANSFORM student_stdlib_json APPEND "\"")
+list(JOIN student_stdlib_json ", " student_stdlib_json)
 add_custom_command(OUTPUT ${pch_dir}/student_pch.hpp.gch
   COMMAND ${CMAKE_COMMAND} -E make_directory ${pch_dir}
   COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/student_pch.hpp ${pch_dir}/student_pch.hpp
-  COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -O1 -D_GLIBCXX_ASSERTIONS ${student_pic} ${student_isystem} -I${CMAKE_SOURCE_DIR} -I${CMAKE_SOURCE_DIR}/scenes
+  COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -O1 -D_GLIBCXX_ASSERTIONS ${student_pic} ${student_stdlib} ${student_isystem} -I${CMAKE_SOURCE_DIR} -I${CMAKE_SOURCE_DIR}/scenes
           -x c++-header ${pch_dir}/student_pch.hpp -o ${pch_dir}/student_pch.hpp.gch
   DEPENDS student_pch.hpp ${CMAKE_SOURCE_DIR}/framework/error.hpp ${CMAKE_SOURCE_DIR}/framework/image.hpp
           ${CMAKE_SOURCE_DIR}/framework/mesh.hpp
@@ -214,6 +227,7 @@ file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/grader/config.json CONTENT "{
   \"pch\": \"${pch_dir}/student_pch.hpp\",
   \"include_dirs\": [\"${CMAKE_SOURCE_DIR}\", \"${CMAKE_SOURCE_DIR}/scenes\"],
   \"system_include_flags\": [${student_isystem_json}],
+  \"cxx_flags\": [${student_stdlib_json}],
   \"solution_lib_dir\": \"${CMAKE_BINARY_DIR}/grader/lib/solution\",
   \"student_lib_dir\": \"${CMAKE_BINARY_DIR}/grader/lib/student\",
   \"labs\": [

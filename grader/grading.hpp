@@ -106,6 +106,7 @@ struct Config {
     std::string pch;  // grader/student_pch.hpp as built, with its .gch beside it (empty: none)
     std::vector<std::string> include_dirs;
     std::vector<std::string> system_include_flags;  // -isystem GLM's folder, where the compiler does not look itself
+    std::vector<std::string> cxx_flags;  // the build's choice of C++ library (-stdlib=libc++), the probe's
     std::vector<LabInfo> labs;
 };
 

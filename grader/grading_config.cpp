@@ -82,6 +82,7 @@ Config load_config(const std::string& path) {
     c.student_lib_dir = j.at("student_lib_dir");
     c.include_dirs = j.at("include_dirs").get<std::vector<std::string>>();
     c.system_include_flags = j.value("system_include_flags", std::vector<std::string>{});
+    c.cxx_flags = j.value("cxx_flags", std::vector<std::string>{});
     for (const auto& l : j.at("labs")) {
         LabInfo lab;
         lab.folder = l.at("folder"), lab.id = l.at("id"), lab.scene_dir = l.at("scene_dir"), lab.probe = l.at("probe");

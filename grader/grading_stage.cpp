@@ -243,6 +243,7 @@ std::string compile_lab(Work& w, const LabInfo& lab, const fs::path& work, const
     cmd.push_back("-I" + in_src(lab.scene_dir));
     for (const auto& inc : cfg.include_dirs) cmd.push_back("-I" + in_src(inc));
     cmd.insert(cmd.end(), cfg.system_include_flags.begin(), cfg.system_include_flags.end());
+    cmd.insert(cmd.end(), cfg.cxx_flags.begin(), cfg.cxx_flags.end());
     for (const auto& u : lab.uses)
         for (const auto& other : cfg.labs)
             if (other.id == u) cmd.push_back("-I" + in_src(other.scene_dir));
@@ -306,6 +307,7 @@ std::string compile_identity(Work& w, const LabInfo& lab) {
     for (const auto& f : kCompileFlags) k.add("flag", f);
     for (const auto& f : cfg.link_flags) k.add("link flag", f);
     for (const auto& f : cfg.system_include_flags) k.add("system include", f);
+    for (const auto& f : cfg.cxx_flags) k.add("cxx flag", f);
     for (const auto& f : cfg.core_link) k.add("core link", f);
     k.add("core", made(cfg.core_lib));
     if (!cfg.pch.empty()) k.add("pch", read_file(cfg.pch)).add("pch built", made(cfg.pch + ".gch"));

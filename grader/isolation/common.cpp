@@ -122,8 +122,10 @@ std::vector<std::string> child_environment(const std::vector<std::string>& extra
     std::vector<std::string> env = {"PATH=/usr/bin:/bin", "LANG=C.UTF-8", "HOME=/tmp", "TMPDIR=/tmp"};
 #endif
     // GALLIUM_DRIVER picks Mesa's rasterizer (llvmpipe, softpipe): the render tolerances'
-    // measurement across rasterizers (docs/platforms.md) runs the self-check with it.
-    for (const char* name : {"BUMPLAB_BACKEND", "BUMPLAB_EGL_PLATFORM", "GALLIUM_DRIVER"})
+    // measurement across rasterizers (docs/platforms.md) runs the self-check with it; Mesa's
+    // version overrides cap it at macOS's OpenGL 4.1 (the macOS profile's self-check).
+    for (const char* name : {"BUMPLAB_BACKEND", "BUMPLAB_EGL_PLATFORM", "GALLIUM_DRIVER", "MESA_GL_VERSION_OVERRIDE",
+                             "MESA_GLSL_VERSION_OVERRIDE"})
         if (const char* v = std::getenv(name)) env.push_back(std::string(name) + "=" + v);
     for (const std::string& e : extra) {
         const std::string name = e.substr(0, e.find('=') + 1);
@@ -200,7 +202,7 @@ std::string View::file(const std::string& place, const fs::path& source) {
         static std::map<std::string, fs::path> copies;
         std::error_code e2;
         const std::string key = fs::absolute(source).string() + "|" + std::to_string(fs::file_size(source, e2)) + "|" +
-                                std::to_string(fs::last_write_time(source, e2).time_since_epoch().count());
+                                std::to_string(static_cast<long long>(fs::last_write_time(source, e2).time_since_epoch().count()));
         const fs::path store = folder_.parent_path().parent_path() / "copies";
         std::lock_guard<std::mutex> lock(mutex);
         auto it = copies.find(key);
