@@ -141,22 +141,20 @@ foreach(dir ${glm_includes})
   endif()
 endforeach()
 list(TRANSFORM student_system_includes PREPEND "-isystem" OUTPUT_VARIABLE student_isystem)
-list(TRANSFORM student_isystem PREPEND "\"" OUTPUT_VARIABLE student_isystem_json)
-list(TRANSFORM student_isystem_json APPEND "\"")
-list(JOIN student_isystem_json ", " student_isystem_json)
+# json_strings(OUT items...): the items as the inside of a JSON array of strings ("a", "b").
+function(json_strings out)
+  list(TRANSFORM ARGN PREPEND "\"")
+  list(TRANSFORM ARGN APPEND "\"")
+  list(JOIN ARGN ", " joined)
+  set(${out} "${joined}" PARENT_SCOPE)
+endfunction()
+json_strings(student_isystem_json ${student_isystem})
 # The C++ standard library the build chose (-stdlib=libc++ with clang: macOS's, and
 # tools/macos-profile-check's): a lab's code must be compiled against the probe's library, so
 # the precompiled header and every compile of a submission get the flag too (cxx_flags).
-separate_arguments(build_cxx_flags UNIX_COMMAND "${CMAKE_CXX_FLAGS}")
-set(student_stdlib "")
-foreach(flag ${build_cxx_flags})
-  if(flag MATCHES "^-stdlib=")
-    list(APPEND student_stdlib ${flag})
-  endif()
-endforeach()
-list(TRANSFORM student_stdlib PREPEND "\"" OUTPUT_VARIABLE student_stdlib_json)
-list(TRANSFORM student_stdlib_json APPEND "\"")
-list(JOIN student_stdlib_json ", " student_stdlib_json)
+separate_arguments(student_stdlib UNIX_COMMAND "${CMAKE_CXX_FLAGS}")
+list(FILTER student_stdlib INCLUDE REGEX "^-stdlib=")
+json_strings(student_stdlib_json ${student_stdlib})
 add_custom_command(OUTPUT ${pch_dir}/student_pch.hpp.gch
   COMMAND ${CMAKE_COMMAND} -E make_directory ${pch_dir}
   COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/student_pch.hpp ${pch_dir}/student_pch.hpp
@@ -177,12 +175,8 @@ foreach(folder ${labs})
   get_property(files GLOBAL PROPERTY BUMPLAB_LAB_${nn}_FILES)
   get_property(uses GLOBAL PROPERTY BUMPLAB_LAB_${nn}_USES)
   get_property(dir GLOBAL PROPERTY BUMPLAB_LAB_${nn}_DIR)
-  list(TRANSFORM files PREPEND "\"" OUTPUT_VARIABLE qf)
-  list(TRANSFORM qf APPEND "\"")
-  list(JOIN qf ", " files_json)
-  list(TRANSFORM uses PREPEND "\"" OUTPUT_VARIABLE qu)
-  list(TRANSFORM qu APPEND "\"")
-  list(JOIN qu ", " uses_json)
+  json_strings(files_json ${files})
+  json_strings(uses_json ${uses})
   # On Windows the import library of the lab's DLL (the stubs'): a lab that uses this one links
   # it, and so loads whichever liblabNN_code.dll lies beside it (the submission's).
   set(import "")

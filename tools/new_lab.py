@@ -31,18 +31,13 @@ import sys
 import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-NAME = re.compile(r"^([0-9]{2})-([a-z0-9]+(?:-[a-z0-9]+)*)$")
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from lab_folders import NAME, labs  # noqa: E402
 NOT_COPIED = {os.path.join("instructor-only", "corpus")}  # under scenes/LAB/
 
 
 class Refused(Exception):
     pass
-
-
-def labs(root):
-    """The labs, from their folders (labs/NN-topic), in order."""
-    return sorted(d for d in os.listdir(os.path.join(root, "labs"))
-                  if NAME.match(d) and os.path.isdir(os.path.join(root, "labs", d)))
 
 
 def resolve(root, want):
@@ -169,7 +164,10 @@ def make_lab(root, new, src):
         return counts
     except BaseException:
         for p in placed:
-            shutil.rmtree(p, ignore_errors=True) if os.path.isdir(p) else os.remove(p)
+            if os.path.isdir(p):
+                shutil.rmtree(p, ignore_errors=True)
+            else:
+                os.remove(p)
         for p in staged:
             if os.path.isdir(p):
                 shutil.rmtree(p, ignore_errors=True)

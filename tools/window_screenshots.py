@@ -17,12 +17,13 @@ import subprocess
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import lab_folders  # noqa: E402
 
 
 def labs():
     """The labs, from their folders (labs/NN-topic), in order."""
-    return sorted(d for d in os.listdir(os.path.join(ROOT, "labs"))
-                  if d[:2].isdigit() and d[2:3] == "-" and os.path.isdir(os.path.join(ROOT, "labs", d)))
+    return lab_folders.labs(ROOT)
 
 
 def main():

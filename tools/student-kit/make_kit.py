@@ -42,6 +42,8 @@ import tempfile
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import leaks  # noqa: E402
+sys.path.insert(0, os.path.dirname(HERE))
+from lab_folders import labs as lab_folders  # noqa: E402  (tools/lab_folders.py)
 
 # Top-level entries of the kit; everything else of the tree stays out (and is listed): solutions/,
 # tangents/ (the fast Lengyel generator: lab 05's answer on threads), tools/, bench/, fuzz/.
@@ -216,12 +218,6 @@ def kit_rubrics_and_reference(root, kit, report):
             rel = "grader/reference/%s/%s" % (lab, test)
             if rel not in kept_reference:
                 report["left out"].append((rel, "the data of no visible self-checked test"))
-
-
-def lab_folders(root):
-    """The labs, from their folders in labs/ (NN-topic), in order."""
-    return sorted(d for d in os.listdir(os.path.join(root, "labs"))
-                  if re.match(r"^[0-9][0-9]-", d) and os.path.isdir(os.path.join(root, "labs", d)))
 
 
 RUBRIC = re.compile(r"^scenes/[0-9][0-9]-[^/]+/rubric\.json$")  # written cut, by kit_rubrics_and_reference
