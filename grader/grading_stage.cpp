@@ -152,6 +152,15 @@ void stage_files(const Config& cfg, const std::vector<LabInfo>& labs, const fs::
 #ifdef _WIN32
 const std::vector<std::string> kCompileFlags = {"-std=c++17", "-O1", "-D_GLIBCXX_ASSERTIONS", "-shared",
                                                 "-fdiagnostics-color=never"};
+#elif defined(__APPLE__)
+// A real Mac (untested: none here; tools/macos-profile-check builds with libc++ on Linux and
+// takes the branch below). Apple's ld refuses a dylib that calls functions it does not define
+// unless told to leave them to the loader: the framework's and the C++ library's are bound
+// when the probe, which has them loaded, loads the library, as on Linux. (_GLIBCXX_ASSERTIONS
+// is libstdc++'s and does nothing with Apple's libc++; it stays for the same key and the
+// precompiled header's flags.)
+const std::vector<std::string> kCompileFlags = {"-std=c++17", "-O1", "-D_GLIBCXX_ASSERTIONS", "-fPIC", "-shared",
+                                                "-undefined", "dynamic_lookup", "-fdiagnostics-color=never"};
 #else
 const std::vector<std::string> kCompileFlags = {"-std=c++17", "-O1", "-D_GLIBCXX_ASSERTIONS", "-fPIC", "-shared",
                                                 "-fdiagnostics-color=never"};
@@ -187,6 +196,14 @@ void link_libraries(View& view, const Config& cfg, const LabInfo& lab, std::vect
                 cmd.push_back(compile_arg(view, view.file("lib/" + fs::path(other.code_import).filename().string(), other.code_import)));
     cmd.push_back(compile_arg(view, view.file("lib/libbumplab_core.a", cfg.core_lib)));
     for (const auto& l : cfg.core_link) cmd.push_back(l.rfind("-", 0) == 0 ? l : compile_arg(view, view.file("lib/" + fs::path(l).filename().string(), l)));
+#elif defined(__APPLE__)
+    // A real Mac (untested here): the core library, then the default libraries as the driver
+    // puts them (libc++ and libSystem: Apple's toolchain has no libgcc nor libc_nonshared.a,
+    // and -nodefaultlibs would leave out libSystem's loader glue). What stays undefined is
+    // left to the loader by -undefined dynamic_lookup (kCompileFlags).
+    (void)lab;
+    cmd.push_back(view.file("lib/libbumplab_core.a", cfg.core_lib));
+    for (const auto& l : cfg.core_link) cmd.push_back(l);
 #else
     (void)lab;
     cmd.push_back(view.file("lib/libbumplab_core.a", cfg.core_lib));

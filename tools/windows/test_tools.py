@@ -84,13 +84,16 @@ def results(tests):
         {"name": n, "status": st, "score": sc, "max_score": mx, "output": st} for n, st, sc, mx in tests]}
 
 
-def compare_checks(linux, windows, what):
+def compare_checks(linux, windows, what, *options, words=False):
+    """compare_checks.py's exit status on the two results (and its words, with words=True)."""
     with tempfile.TemporaryDirectory() as d:
         paths = [os.path.join(d, n) for n in ("linux.json", "windows.json")]
         for path, res in zip(paths, (linux, windows)):
             with open(path, "w") as f:
                 json.dump(res, f)
-        return run([sys.executable, os.path.join(ROOT, "tools/windows/compare_checks.py"), *paths, what])
+        r = subprocess.run([sys.executable, os.path.join(ROOT, "tools/windows/compare_checks.py"), *paths, what, *options],
+                           capture_output=True, text=True)
+        return (r.returncode, r.stdout) if words else r.returncode
 
 
 solved = results([("L01.T1 a", "passed", 3, 3), ("L01.T4 render", "passed", 2, 2)])
@@ -103,6 +106,13 @@ expect("compare_checks: a test failed under Wine only fails",
 expect("compare_checks: a test missing under Wine fails",
        compare_checks(solved, results([("L01.T1 a", "passed", 3, 3)]), "solutions") == 1)
 expect("compare_checks: a file that is not results.json is 2", compare_checks({"x": 1}, solved, "solutions") == 2)
+one_failed = results([("L01.T1 a", "passed", 3, 3), ("L01.T4 render", "failed", 0, 2)])
+rc, words = compare_checks(solved, one_failed, "solutions", words=True)
+expect("compare_checks: the other platform is Wine unless named", rc == 1 and "Wine ('failed', 0, 2)" in words)
+rc, words = compare_checks(solved, one_failed, "solutions", "--as", "the macOS profile", words=True)
+expect("compare_checks: --as names the other platform (macos-profile-check's)",
+       rc == 1 and "the macOS profile ('failed', 0, 2)" in words and "Wine" not in words)
+expect("compare_checks: --as without a name is 2", compare_checks(solved, solved, "solutions", "--as") == 2)
 
 for script in ("tools/windows-check", "tools/macos-profile-check"):
     expect(f"{script}: bash accepts it", run(["bash", "-n", os.path.join(ROOT, script)]) == 0)
