@@ -1,9 +1,9 @@
 // Lab 02's probe: what the grader asks of the lab's code (see grader/probe/probe.hpp).
 #include <cmath>
-#include <random>
 #include <string>
 
 #include "framework/error.hpp"
+#include "grader/probe/draw.hpp"
 #include "grader/probe/probe.hpp"
 #include "lab02.hpp"
 
@@ -30,10 +30,9 @@ void lab_probe(const probe::Case& c, probe::Writer& out) {
         if (c.params.value("source", "bricks") == "bricks") {
             heights = lab02::sample_height_field(size, brick_params(c.params));
         } else {
-            std::mt19937 rng(c.params.value("seed", 1u));
-            std::uniform_real_distribution<float> u(0.0f, 1.0f);
+            probe::Draw draw(c.params.value("seed", 1u));
             heights.resize(std::size_t(size) * size);
-            for (float& h : heights) h = u(rng);
+            for (float& h : heights) h = draw.unit();
         }
         const float scale = c.params.value("scale", lab02::kBumpScale);
         const bumplab::Image img = lab02::normal_map(heights, size, scale);

@@ -10,10 +10,10 @@
 //   render       the scene (probe::render_case); "flat_normal_map": true, a flat normal map
 //                in place of the bricks'
 #include <cmath>
-#include <random>
 
 #include "common/common.hpp"
 #include "framework/error.hpp"
+#include "grader/probe/draw.hpp"
 #include "grader/probe/probe.hpp"
 #include "lab03.hpp"
 
@@ -26,14 +26,11 @@ struct Frame {
 // Orthonormal right-handed frames turned every way: N uniform on the sphere, T uniform in
 // the plane perpendicular to N, B = N x T computed here in double precision.
 std::vector<Frame> random_frames(unsigned seed, int count) {
-    std::mt19937 rng(seed);
-    std::normal_distribution<double> g(0.0, 1.0);
+    probe::Draw draw(seed);
     std::vector<Frame> out;
     while (int(out.size()) < count) {
-        const glm::dvec3 n(g(rng), g(rng), g(rng));
-        const glm::dvec3 a(g(rng), g(rng), g(rng));
-        if (glm::length(n) < 1e-3) continue;
-        const glm::dvec3 nn = glm::normalize(n);
+        const glm::dvec3 nn(draw.direction());
+        const glm::dvec3 a(draw.direction());
         const glm::dvec3 ta = a - nn * glm::dot(nn, a);
         if (glm::length(ta) < 1e-3) continue;
         const glm::dvec3 t = glm::normalize(ta);
@@ -43,10 +40,9 @@ std::vector<Frame> random_frames(unsigned seed, int count) {
 }
 
 std::vector<glm::vec3> random_vectors(unsigned seed, int count, double scale) {
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<double> u(-scale, scale);
+    probe::Draw draw(seed);
     std::vector<glm::vec3> v(count);
-    for (auto& x : v) x = glm::vec3(float(u(rng)), float(u(rng)), float(u(rng)));
+    for (auto& x : v) x = draw.uniform3(float(-scale), float(scale));
     return v;
 }
 

@@ -12,10 +12,10 @@
 //             "max_tilt_deg"}: with random normals in place of the bricks' normal map
 #include <algorithm>
 #include <cmath>
-#include <random>
 
 #include "common/common.hpp"
 #include "framework/error.hpp"
+#include "grader/probe/draw.hpp"
 #include "grader/probe/probe.hpp"
 #include "lab04.hpp"
 
@@ -71,10 +71,9 @@ void frames_case(const probe::Case& c, probe::Writer& out) {
                 glm::vec3(kPi2 * mn.y * glm::dvec3(-std::sin(b) * std::cos(a), -std::sin(b) * std::sin(a), std::cos(b))));
         }
     // Any two independent vectors, of any lengths and not perpendicular.
-    std::mt19937 rng(c.params.value("seed", 1u));
-    std::uniform_real_distribution<float> u(-20.0f, 20.0f);
+    probe::Draw draw(c.params.value("seed", 1u));
     for (int k = 0; k < c.params.value("random", 100); ++k) {
-        const glm::vec3 a(u(rng), u(rng), u(rng)), b(u(rng), u(rng), u(rng));
+        const glm::vec3 a = draw.uniform3(-20.0f, 20.0f), b = draw.uniform3(-20.0f, 20.0f);
         if (glm::length(glm::cross(a, b)) < 1e-2f * glm::length(a) * glm::length(b)) continue;
         add(a, b);
     }

@@ -1,9 +1,9 @@
 // Lab 05's probe: what the grader asks of the lab's code (see grader/probe/probe.hpp). Every mesh and
 // every triangle is made here, from the case's parameters, so both trees get the same input.
 #include <cmath>
-#include <random>
 
 #include "framework/error.hpp"
+#include "grader/probe/draw.hpp"
 #include "grader/probe/probe.hpp"
 #include "lab05.hpp"
 #include "vase.hpp"
@@ -116,22 +116,13 @@ bumplab::Mesh make_mesh(const nlohmann::json& p, std::vector<float>& groups) {
     return m;
 }
 
-glm::vec3 random_unit(std::mt19937& rng) {
-    std::normal_distribution<float> g(0.0f, 1.0f);
-    glm::vec3 v;
-    do v = {g(rng), g(rng), g(rng)};
-    while (glm::length(v) < 1e-3f);
-    return glm::normalize(v);
-}
-
 // The cases' random numbers come from one generator seeded by the case's "seed" (1 when it
 // has none), made afresh for each case.
 
 // L05.T1: hand-made triangles, then random ones of any orientation.
 void triangles_case(const probe::Case& c, probe::Writer& out) {
     const auto& p = c.params;
-    std::mt19937 rng(p.value("seed", 1u));
-    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    probe::Draw draw(p.value("seed", 1u));
     struct Tri { glm::vec3 p[3]; glm::vec2 uv[3]; };
     std::vector<Tri> tris = {
         {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 0}, {1, 0}, {0, 1}}},          // T = x, B = y
@@ -142,7 +133,7 @@ void triangles_case(const probe::Case& c, probe::Writer& out) {
     };
     for (int k = 0; k < p.value("random", 40); ++k) {
         Tri t;
-        for (int q = 0; q < 3; ++q) t.p[q] = {2 * u(rng), 2 * u(rng), 2 * u(rng)}, t.uv[q] = {u(rng), u(rng)};
+        for (int q = 0; q < 3; ++q) t.p[q] = 2.0f * draw.uniform3(-1.0f, 1.0f), t.uv[q] = {draw.uniform(-1.0f, 1.0f), draw.uniform(-1.0f, 1.0f)};
         const glm::vec2 a = t.uv[1] - t.uv[0], b = t.uv[2] - t.uv[0];
         if (std::abs(a.x * b.y - b.x * a.y) < 0.05f) continue;  // keep the well-conditioned ones
         tris.push_back(t);
@@ -195,26 +186,26 @@ void accumulate_case(const probe::Case& c, probe::Writer& out) {
 // L05.T3, T4: one vertex's tangent from (n, t, b).
 void vertex_case(const probe::Case& c, probe::Writer& out) {
     const auto& p = c.params;
-    std::mt19937 rng(p.value("seed", 1u));
+    probe::Draw draw(p.value("seed", 1u));
     std::vector<glm::vec3> normals;
     std::vector<glm::vec4> tangents;
-    std::uniform_real_distribution<float> len(0.2f, 5.0f);
     // "normal_length": [lo, hi]: n handed in with a random length in that range (the
     // handout: normalize n first); "zero_b_every": k: every k-th b is zero, so the dot of
     // the handedness rule is 0 and w must be +1 (w = dot(...) < 0 ? -1 : 1).
     const bool scale_n = p.contains("normal_length");
-    std::uniform_real_distribution<float> n_len(scale_n ? p.at("normal_length").at(0).get<float>() : 1.0f,
-                                                scale_n ? p.at("normal_length").at(1).get<float>() : 1.0f);
+    const float n_lo = scale_n ? p.at("normal_length").at(0).get<float>() : 1.0f;
+    const float n_hi = scale_n ? p.at("normal_length").at(1).get<float>() : 1.0f;
     const int zero_b_every = p.value("zero_b_every", 0);
     for (int k = 0; k < p.value("count", 200); ++k) {
-        glm::vec3 n = random_unit(rng);
+        glm::vec3 n = draw.direction();
         // t well away from n (its perpendicular part at least a fifth of it), any length.
         glm::vec3 t;
-        do t = random_unit(rng);
+        do t = draw.direction();
         while (glm::length(glm::cross(t, n)) < 0.2f);
-        t *= len(rng);
-        glm::vec3 b = random_unit(rng) * len(rng);
-        if (scale_n) n *= n_len(rng);
+        t *= draw.uniform(0.2f, 5.0f);
+        glm::vec3 b = draw.direction();
+        b *= draw.uniform(0.2f, 5.0f);
+        if (scale_n) n *= draw.uniform(n_lo, n_hi);
         if (zero_b_every > 0 && k % zero_b_every == 0) b = glm::vec3(0.0f);
         normals.push_back(n);
         tangents.push_back(lab05::vertex_tangent(n, t, b));
@@ -226,7 +217,7 @@ void vertex_case(const probe::Case& c, probe::Writer& out) {
 // L05.T5: t zero or parallel to n.
 void fallback_case(const probe::Case& c, probe::Writer& out) {
     const auto& p = c.params;
-    std::mt19937 rng(p.value("seed", 1u));
+    probe::Draw draw(p.value("seed", 1u));
     std::vector<glm::vec3> normals;
     std::vector<glm::vec4> tangents;
     const std::vector<glm::vec3> axes = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {-1, 0, 0}, {0, -1, 0}, {0, 0, -1}};
@@ -238,10 +229,10 @@ void fallback_case(const probe::Case& c, probe::Writer& out) {
         given.push_back(glm::normalize(glm::vec3(v.at(0).get<float>(), v.at(1).get<float>(), v.at(2).get<float>())));
     const int count = given.empty() ? 36 : int(given.size()) * 3;
     for (int k = 0; k < count; ++k) {
-        const glm::vec3 n = !given.empty() ? given[std::size_t(k / 3)] : k < 6 ? axes[k] : random_unit(rng);
+        const glm::vec3 n = !given.empty() ? given[std::size_t(k / 3)] : k < 6 ? axes[k] : draw.direction();
         const glm::vec3 t = k % 3 == 0 ? glm::vec3(0.0f) : n * (k % 3 == 1 ? 2.5f : -0.01f);
         normals.push_back(n);
-        tangents.push_back(lab05::vertex_tangent(n, t, random_unit(rng)));
+        tangents.push_back(lab05::vertex_tangent(n, t, draw.direction()));
     }
     out.vec3s("normals", normals);
     out.vec4s("tangents", tangents);

@@ -2,10 +2,10 @@
 // cases build SphereArgs themselves from valid arguments, so L06.T2-T4 do not hang on L06.T1.
 #include <cmath>
 #include <limits>
-#include <random>
 
 #include "framework/error.hpp"
 #include "framework/meshio.hpp"
+#include "grader/probe/draw.hpp"
 #include "grader/probe/probe.hpp"
 #include "lab06.hpp"
 
@@ -31,14 +31,12 @@ std::vector<float> vertex_groups(const lab06::SphereArgs& a) {
 }
 
 // A mesh of `n` frames with known tangents: random unit normals, tangents perpendicular to them.
-bumplab::Mesh random_frames(std::mt19937& rng, int n) {
-    std::normal_distribution<float> g(0.0f, 1.0f);
+bumplab::Mesh random_frames(probe::Draw& draw, int n) {
     bumplab::Mesh m;
     for (int k = 0; k < n; ++k) {
         glm::vec3 nv, t;
-        do nv = {g(rng), g(rng), g(rng)}, t = {g(rng), g(rng), g(rng)};
-        while (glm::length(glm::cross(nv, t)) < 0.1f || glm::length(nv) < 0.1f);
-        nv = glm::normalize(nv);
+        do nv = draw.direction(), t = draw.direction();
+        while (glm::length(glm::cross(nv, t)) < 0.1f);
         t = glm::normalize(t - nv * glm::dot(nv, t));
         m.positions.emplace_back(float(k), 0.0f, 0.0f);
         m.normals.push_back(nv);
@@ -65,8 +63,8 @@ void lab_probe(const probe::Case& c, probe::Writer& out) {
         out.floats("sphere.args", {float(a.radius), float(a.slices), float(a.stacks), float(a.error)}, 4);
         out.floats("sphere.groups", vertex_groups(a), 1);
     } else if (c.kind == "differences") {  // L06.T5 on frames of known angles
-        std::mt19937 rng(p.value("seed", 1u));
-        const bumplab::Mesh a = random_frames(rng, 60);
+        probe::Draw draw(p.value("seed", 1u));
+        const bumplab::Mesh a = random_frames(draw, 60);
         bumplab::Mesh b = a;
         for (std::size_t k = 0; k < b.tangents.size(); ++k) {
             const glm::vec3 n = b.normals[k], t(b.tangents[k]);
