@@ -130,5 +130,32 @@ deps = {d if isinstance(d, str) else d["name"] for d in manifest["dependencies"]
 expect("vcpkg.json: every library cmake/Dependencies.cmake finds",
        deps == {"doctest", "glfw3", "glm", "imgui", "nlohmann-json", "stb", "tinygltf", "tinyobjloader", "zlib"})
 
+# The hosted runners' workflow (.github/workflows/portable.yml, not run here): YAML that
+# GitHub can read (a plain "key: value" inside a step's name once made it unreadable), a
+# runner and steps for each job, and every preset its commands name one of CMakePresets.json,
+# every build folder they name a preset's. (python3-yaml: ./bumplab installs it.)
+import re  # noqa: E402
+import yaml  # noqa: E402
+
+workflow_path = os.path.join(ROOT, ".github", "workflows", "portable.yml")
+try:
+    workflow = yaml.safe_load(open(workflow_path, encoding="utf-8"))
+except yaml.YAMLError as e:
+    workflow = None
+    expect(f"portable.yml: YAML that GitHub can read ({e})".replace("\n", " "), False)
+if workflow is not None:
+    jobs = workflow.get("jobs", {})
+    expect("portable.yml: a job for Ubuntu, MSYS2, Visual Studio + vcpkg and macOS",
+           sorted(jobs) == ["macos-homebrew", "ubuntu", "windows-msys2", "windows-vcpkg"])
+    expect("portable.yml: each job has a runner and steps",
+           all(j.get("runs-on") and j.get("steps") for j in jobs.values()))
+    commands = "\n".join(str(step.get("run", "")) for j in jobs.values() for step in j.get("steps", []))
+    folders = {p["binaryDir"].replace("${sourceDir}/", "") for p in presets["configurePresets"]}
+    named = set(re.findall(r"--preset ([\w-]+)", commands))
+    expect(f"portable.yml: every preset it names is in CMakePresets.json ({sorted(named - set(names))} not)",
+           named and named <= set(names))
+    used = set(re.findall(r"\b(build-[\w-]+)/", commands))
+    expect(f"portable.yml: every build folder it names is a preset's ({sorted(used - folders)} not)", used <= folders)
+
 print(f"{len(failures)} failed" if failures else "all passed")
 sys.exit(1 if failures else 0)
