@@ -137,6 +137,13 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/tangents/CMakeLists.txt)
   add_subdirectory(tangents)
 endif()
 add_subdirectory(scenes)
+# The probes' random inputs (grader/probe/draw.hpp) as this compiler and standard library draw
+# them: the numbers the shipped reference data was made with. On every system, in the student's
+# kit too, the grader built or not (macOS's and Visual Studio's builds have no grader yet).
+add_executable(probe_draw_test grader/probe/draw_test.cpp)
+target_link_libraries(probe_draw_test PRIVATE doctest::doctest glm::glm)
+target_include_directories(probe_draw_test PRIVATE ${CMAKE_SOURCE_DIR})
+add_test(NAME "probe draws: the self-check's random inputs, the same on this compiler" COMMAND probe_draw_test)
 # Elsewhere on Windows (Visual Studio's compiler) the grader's runner of children and its readers,
 # with their tests (grader/CMakeLists.txt), not the grader itself.
 if(BUMPLAB_WITH_GRADER OR WIN32)
