@@ -9,8 +9,10 @@
 //
 // So a probe draws through Draw, which uses the engine's raw outputs and IEEE 754 arithmetic
 // alone, each step exact or rounded once (no transcendental function, whose last bit is each
-// C library's own; no product that a fused multiply-add would round otherwise): the same bits
-// under GCC, clang and MSVC, on x86-64 and arm64.
+// C library's own; no product that a fused multiply-add would round otherwise), so any IEEE 754
+// compiler draws the same bits. Checked with GCC 12 and libstdc++ and with clang 14 and libc++,
+// with and without fused multiply-adds, on x86-64 (grader/probe/draw_test.cpp pins the numbers);
+// not with MSVC, nor on arm64, where that test is the check.
 #pragma once
 #include <cmath>
 #include <cstdint>
