@@ -34,16 +34,12 @@ std::string native_path(const std::string& utf8) {
     // The path up to its last component with a non-ASCII letter by its short name; the rest as
     // it is (a file's own name kept: the probe's library is looked for by it).
     fs::path head, rest;
-    bool in_rest = false;
     const fs::path full = fs::absolute(bumplab::path_from_utf8(utf8));
     std::vector<fs::path> parts(full.begin(), full.end());
     std::size_t last = 0;
     for (std::size_t k = 0; k < parts.size(); ++k)
         if (!ascii(bumplab::utf8_from_path(parts[k]))) last = k;
-    for (std::size_t k = 0; k < parts.size(); ++k) {
-        in_rest = in_rest || k > last;
-        (in_rest ? rest : head) /= parts[k];
-    }
+    for (std::size_t k = 0; k < parts.size(); ++k) (k > last ? rest : head) /= parts[k];
     std::wstring shorter(32768, L'\0');
     const DWORD n = GetShortPathNameW(head.c_str(), shorter.data(), DWORD(shorter.size()));
     if (n == 0 || n >= shorter.size()) return utf8;  // not there, or no short names here
@@ -78,7 +74,6 @@ Config load_config(const std::string& path) {
     c.core_link = j.value("core_link", std::vector<std::string>{});
     c.link_flags = j.value("link_flags", std::vector<std::string>{});
     c.pch = j.value("pch", "");
-    if (!c.pch.empty() && !fs::exists(c.pch + ".gch")) c.pch.clear();
     c.student_lib_dir = j.at("student_lib_dir");
     c.include_dirs = j.at("include_dirs").get<std::vector<std::string>>();
     c.system_include_flags = j.value("system_include_flags", std::vector<std::string>{});
@@ -93,9 +88,9 @@ Config load_config(const std::string& path) {
         c.labs.push_back(lab);
     }
 #ifdef _WIN32
-    native_paths(c);
-    if (!c.pch.empty() && !fs::exists(c.pch + ".gch")) c.pch.clear();
+    native_paths(c);  // before anything is looked for by these paths
 #endif
+    if (!c.pch.empty() && !fs::exists(c.pch + ".gch")) c.pch.clear();
     return c;
 }
 
