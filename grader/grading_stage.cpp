@@ -148,23 +148,21 @@ void stage_files(const Config& cfg, const std::vector<LabInfo>& labs, const fs::
 
 // The compile's flags before the files (part of its key in the stored runs). A Windows DLL is
 // not position-independent code (the precompiled header is built with the same flags:
-// grader/CMakeLists.txt).
-#ifdef _WIN32
-const std::vector<std::string> kCompileFlags = {"-std=c++17", "-O1", "-D_GLIBCXX_ASSERTIONS", "-shared",
-                                                "-fdiagnostics-color=never"};
-#elif defined(__APPLE__)
-// A real Mac (untested: none here; tools/macos-profile-check builds with libc++ on Linux and
-// takes the branch below). Apple's ld refuses a dylib that calls functions it does not define
-// unless told to leave them to the loader: the framework's and the C++ library's are bound
-// when the probe, which has them loaded, loads the library, as on Linux. (_GLIBCXX_ASSERTIONS
-// is libstdc++'s and does nothing with Apple's libc++; it stays for the same key and the
-// precompiled header's flags.)
-const std::vector<std::string> kCompileFlags = {"-std=c++17", "-O1", "-D_GLIBCXX_ASSERTIONS", "-fPIC", "-shared",
-                                                "-undefined", "dynamic_lookup", "-fdiagnostics-color=never"};
-#else
-const std::vector<std::string> kCompileFlags = {"-std=c++17", "-O1", "-D_GLIBCXX_ASSERTIONS", "-fPIC", "-shared",
-                                                "-fdiagnostics-color=never"};
+// grader/CMakeLists.txt). On a Mac (untested: none here; tools/macos-profile-check builds with
+// libc++ on Linux, and takes Linux's flags) Apple's ld refuses a dylib that calls functions it
+// does not define unless told to leave them to the loader: the framework's and the C++
+// library's are bound when the probe, which has them loaded, loads the library, as on Linux.
+// (_GLIBCXX_ASSERTIONS is libstdc++'s and does nothing with libc++; it stays for the same key
+// and the precompiled header's flags.)
+const std::vector<std::string> kCompileFlags = {"-std=c++17", "-O1", "-D_GLIBCXX_ASSERTIONS",
+#ifndef _WIN32
+                                                "-fPIC",
 #endif
+                                                "-shared",
+#ifdef __APPLE__
+                                                "-undefined", "dynamic_lookup",
+#endif
+                                                "-fdiagnostics-color=never"};
 
 // A path of the compile's view as its command line gives it: on Windows relative to the view's
 // root (where the compile starts) with forward slashes, which any MinGW g++ reads, MSYS2's and
@@ -196,18 +194,16 @@ void link_libraries(View& view, const Config& cfg, const LabInfo& lab, std::vect
                 cmd.push_back(compile_arg(view, view.file("lib/" + fs::path(other.code_import).filename().string(), other.code_import)));
     cmd.push_back(compile_arg(view, view.file("lib/libbumplab_core.a", cfg.core_lib)));
     for (const auto& l : cfg.core_link) cmd.push_back(l.rfind("-", 0) == 0 ? l : compile_arg(view, view.file("lib/" + fs::path(l).filename().string(), l)));
-#elif defined(__APPLE__)
-    // A real Mac (untested here): the core library, then the default libraries as the driver
-    // puts them (libc++ and libSystem: Apple's toolchain has no libgcc nor libc_nonshared.a,
-    // and -nodefaultlibs would leave out libSystem's loader glue). What stays undefined is
-    // left to the loader by -undefined dynamic_lookup (kCompileFlags).
-    (void)lab;
-    cmd.push_back(view.file("lib/libbumplab_core.a", cfg.core_lib));
-    for (const auto& l : cfg.core_link) cmd.push_back(l);
 #else
     (void)lab;
     cmd.push_back(view.file("lib/libbumplab_core.a", cfg.core_lib));
     for (const auto& l : cfg.core_link) cmd.push_back(l);
+#ifdef __APPLE__
+    // A real Mac (untested here): the default libraries as the driver puts them (libc++ and
+    // libSystem: Apple's toolchain has no libgcc nor libc_nonshared.a, and -nodefaultlibs would
+    // leave out libSystem's loader glue). What stays undefined is left to the loader by
+    // -undefined dynamic_lookup (kCompileFlags).
+#else
     // Not the default libraries (-lstdc++ -lm -lc -lgcc_s): the library is only ever loaded
     // by its lab's probe, which has them loaded, and its calls into them are bound there, as
     // a call into the framework's core would be; reading their symbol tables was most of the
@@ -216,6 +212,7 @@ void link_libraries(View& view, const Config& cfg, const LabInfo& lab, std::vect
     // that every program links statically (libc_nonshared.a: atexit, at_quick_exit), or
     // a library calling std::atexit would not load.
     cmd.insert(cmd.end(), {"-nodefaultlibs", "-lgcc", "-lc_nonshared"});
+#endif
 #endif
 }
 
